@@ -120,6 +120,13 @@ RK_P = np.array([
 _JIT = {"cache": True, "error_model": "numpy"}
 # kernels that take arrays but never allocate: no reference counting of their arguments
 _JIT_NO_NRT = dict(_JIT, _nrt=False)
+# the right-hand side and the stage sums, inlined into the steppers by numba itself: numba
+# compiles every jitted function on its own, and LLVM did not inline these calls, which
+# kept the stage sums and the right-hand side from overlapping in the CPU (the planar step
+# took a quarter longer, the spatial one 15-30 %).  Inlining changes no operation: the
+# steps are the same to the bit (tests/test_engine_compiled.py, benchmarks/RESULTS.md).
+# Inlining the load, omega or the scalar helpers as well made the step slower (code size).
+_JIT_INLINE = dict(_JIT_NO_NRT, inline="always")
 
 
 def pack_params(case: Case, v_imp: float = 1.0) -> np.ndarray:
@@ -208,7 +215,7 @@ def _rhs(mode, t, y, p, out):
     out[0], out[1], out[2], out[3] = _rhs_vals(mode, t, y[0], y[1], y[2], y[3], p)
 
 
-@njit(**_JIT_NO_NRT)
+@njit(**_JIT_INLINE)
 def _rhs_vals(mode, t, x, yy, vx, vy, p):
     """Right-hand side (x', y', vx', vy') [m s-1, m s-2] of the state (x, yy, vx, vy)
     [m, m s-1] (Eqs. 8-10), as a tuple (no array, no reference counting in the stepper).
@@ -336,7 +343,7 @@ def _fma(typingctx, a, b, c):
     return sig, codegen
 
 
-@njit(**_JIT_NO_NRT)
+@njit(**_JIT_INLINE)
 def _bsum4(K, C, r, n):
     """np.dot(K[:n].T, C[r, :n]) as a 4-tuple, in OpenBLAS dgemv_n's order: per state
     component, column blocks of 4 (FMA chain 1, 0, 2, 3), then of 2 (one FMA), then 1 (a

@@ -44,6 +44,7 @@ from . import kernels as _planar
 from .base import FREE
 from .kernels import (
     _JIT,
+    _JIT_INLINE,
     _JIT_NO_NRT,
     BUFFER_FULL,
     ERROR_EXPONENT,
@@ -240,7 +241,7 @@ def _spatial_omega(t, p, q):
             q[r + 6] * ox + q[r + 7] * oy + q[r + 8] * oz)
 
 
-@njit(**_JIT_NO_NRT)
+@njit(**_JIT_INLINE)
 def _rhs6(mode, t, x, yy, vx, vy, z, vz, p, q):
     """Spatial right-hand side (3-D Eqs. 8-10 with Eqs. 15-20, :class:`SpatialModel`) of the
     state (x, yy, vx, vy, z, vz) [m, m s-1], as the tuple (x', y', vx', vy', z', vz')
@@ -317,7 +318,7 @@ def spatial_rhs_into(mode, t, y, p, q, out):
 # =========================================================================================
 
 
-@njit(**_JIT_NO_NRT)
+@njit(**_JIT_INLINE)
 def _chain2(K, C, r, n):
     """Components 4 and 5 of np.dot(K[:n].T, C[r, :n]) for a (7, 6) K: OpenBLAS dgemv_n's
     remainder rows, one FMA chain over the stages each."""
@@ -364,7 +365,7 @@ def _stage6_blas(K, r, n, out):
     return out[0], out[1], out[2], out[3], out[4], out[5]
 
 
-@njit(**_JIT_NO_NRT)
+@njit(**_JIT_INLINE)
 def _stage6_fma(K, r):
     """np.dot(K[:r].T, RK_TAB[r, :r]) as a 6-tuple, in BLAS's order (module notes)."""
     d0, d1, d2, d3 = _bsum4(K, RK_TAB, r, r)
