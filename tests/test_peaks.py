@@ -110,8 +110,9 @@ def test_too_many_candidates_fall_back_to_every_step(cfg, monkeypatch):
 
 
 def test_step_quantities_force_and_penetration_are_numpys(cfg):
-    """delta (Eq. 4) and F_n (Eq. 17) bit for bit; |M| (Eq. 29) within 1e-14 relative; the
-    diamond angle in the order of alpha (Eq. 11)."""
+    """delta (Eq. 4) and F_n (Eq. 17) bit for bit; |M| (Eq. 29) within 1e-14 relative where
+    it can be the peak, an upper bound below half the peak elsewhere; the diamond angle in
+    the order of alpha (Eq. 11)."""
     case = _compiled(cfg.case("fig08c"), 0.03)
     traj = simulate(case)
     model = Model(case)
@@ -122,7 +123,16 @@ def test_step_quantities_force_and_penetration_are_numpys(cfg):
     delta, f_n, abs_m, dia = out
     ref = model.peak_quantities(traj.step_t, traj.step_z, traj.step_contact, traj.step_vimp)
     assert np.array_equal(delta, ref["delta"]) and np.array_equal(f_n, ref["f_n"])
-    np.testing.assert_allclose(abs_m, np.abs(ref["moment"]), rtol=1e-14, atol=0)
+    exact_m = np.abs(ref["moment"])
+    top = exact_m.max()
+    near = exact_m >= top * (1 - 1e-6)
+    np.testing.assert_allclose(abs_m[near], exact_m[near], rtol=1e-14, atol=0)
+    # the other steps may carry the bound instead: never below |M|, and outside the
+    # candidates' window of the peak where it differs from |M|
+    assert np.all(abs_m >= exact_m * (1 - 1e-14))
+    bounded = abs_m > exact_m * (1 + 1e-14)
+    assert np.all(abs_m[bounded] < top * (1 - peaks_module.CANDIDATE_WINDOW))
+    assert 0 < bounded.sum() < n  # the bound is used, and not everywhere
     cc = traj.step_contact
     assert np.isnan(dia[~cc]).all()
     order = np.argsort(ref["alpha"][cc], kind="stable")

@@ -66,9 +66,9 @@ def run_checks(ds: xr.Dataset, traj: Trajectory) -> dict:
     # phases a short case does not reach
     may_be_nan = ("alpha_min", "alpha_max", "mean_p_max_dyn", "dominant_frequency_p_max", "dominant_frequency_moment")
     bad = [
-        v
-        for v in ds.data_vars
-        if v not in may_be_nan and ds[v].dtype.kind == "f" and not np.all(np.isfinite(ds[v].values))
+        name
+        for name, var in ds.data_vars.items()
+        if name not in may_be_nan and var.dtype.kind == "f" and not np.isfinite(var.values).all()
     ]
     results["check_finite"] = "pass" if not bad else f"fail: non-finite values in {', '.join(bad)}"
     pen = float(ds["peak_delta"]) / case.geometry.clearance

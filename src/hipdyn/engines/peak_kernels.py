@@ -11,7 +11,8 @@ agree bit for bit.  So this pass computes
 
 * the penetration delta [m] and the normal force F_n [N] exactly as numpy does (only
   ``sqrt``, ``hypot`` and arithmetic, in numpy's order);
-* |M| [N m] to within a few units in the last place (numba's ``exp``/``tanh``);
+* |M| [N m] to within a few units in the last place (numba's ``exp``/``tanh``) at the steps
+  that can hold its peak, an upper bound of it at the others (:func:`step_quantities`);
 * instead of the contact angle alpha = atan2(y, x), its "diamond angle" in [0, 4)
   (:func:`diamond_angle`), which orders angles as alpha does, at the cost of one division,
 
@@ -35,6 +36,10 @@ from ..model.contact import FRICTION_LAWS
 #: layout of the constants vector (:func:`pack_peak_params`)
 (Q_C, Q_K, Q_H, Q_VFLOOR, Q_CF, Q_CD, Q_V0, Q_XI, Q_LAW, Q_TWICE, Q_ALPHA_PRINTED,
  Q_RJ_SPIN, Q_RJ_MOMENT, Q_INERTIA, Q_OMEGA_COEF, Q_TDD_COEF, Q_W) = range(17)
+
+#: a step whose bound of |M| lies below this share of the largest |M| before it keeps the
+#: bound (:func:`step_quantities`); the candidates' window (1e-9) lies well inside
+BOUND_FACTOR = 1.0 - 1e-6
 
 #: layout of the extremes vector of :func:`step_quantities`
 E_DELTA, E_F_N, E_M, E_A_LO, E_A_HI, E_FINITE = range(6)
@@ -76,13 +81,29 @@ def step_quantities(t, z, contact, vimp, q, delta_out, f_n_out, abs_m_out, alpha
     and the diamond angle of the contact angle (NaN in free flight).  ``z`` is (4, n); the
     outputs are (n,).  ``ext`` (``E_*``) receives their extremes: the largest delta, F_n and
     |M|, the smallest and largest diamond angle in contact (+inf/-inf without contact), and
-    whether every delta, F_n and |M| is finite (1/0)."""
+    whether every delta, F_n and |M| is finite (1/0).
+
+    |M| = |I theta'' + R_j mu F_n| needs a sine, a cosine and an exponential; a step whose
+    bound |I theta''_max| + R_j mu_max F_n lies below :data:`BOUND_FACTOR` times the largest
+    |M| of the steps before it cannot hold the peak, and gets that bound instead of |M| (an
+    upper bound of it, and below the candidates' window of the final largest |M|, so never
+    a candidate); about four steps in five of a walking cycle skip the three calls.  With a
+    decay rate xi < 0 the exponential is not bounded and every |M| is computed."""
     c, k, h, v_floor = q[Q_C], q[Q_K], q[Q_H], q[Q_VFLOOR]
     cf, cd, v0, xi = q[Q_CF], q[Q_CD], q[Q_V0], q[Q_XI]
     law, twice, printed = int(q[Q_LAW]), q[Q_TWICE] != 0.0, q[Q_ALPHA_PRINTED] != 0.0
     r_spin, r_moment, inertia = q[Q_RJ_SPIN], q[Q_RJ_MOMENT], q[Q_INERTIA]
     om_coef, tdd_coef, w = q[Q_OMEGA_COEF], q[Q_TDD_COEF], q[Q_W]
     v0sq = v0 * v0
+    # bounds of |mu| (Eq. 20: between c_d and c_f; the printed low-velocity branch times
+    # |v_t| < v0; tanh below 1) and of |I theta''|, inflated by 1e-12 for their rounding
+    if law == _TANH:
+        mu_b = abs(cd)
+    else:
+        mu_b = max(abs(cf), abs(cd)) * (max(1.0, v0) if law == _PRINTED else 1.0)
+    bounded = xi >= 0.0
+    m_inertia_b = abs(inertia * tdd_coef) * (1.0 + 1e-12)
+    m_force_b = abs(r_moment) * mu_b * (1.0 + 1e-12)
     d_top = f_top = m_top = -np.inf
     a_lo, a_hi = np.inf, -np.inf
     finite = True
@@ -92,12 +113,18 @@ def step_quantities(t, z, contact, vimp, q, delta_out, f_n_out, abs_m_out, alpha
         delta = r - c
         delta_out[i] = delta
         wt = w * t[i]
-        tdd = tdd_coef * np.cos(wt)
         if delta > d_top:
             d_top = delta
         finite = finite and np.isfinite(delta)
         if not contact[i]:
             f_n_out[i] = 0.0
+            if bounded and m_inertia_b < BOUND_FACTOR * m_top:
+                abs_m_out[i] = m_inertia_b
+                alpha_out[i] = np.nan
+                if 0.0 > f_top:
+                    f_top = 0.0
+                continue
+            tdd = tdd_coef * np.cos(wt)
             am = abs(inertia * tdd)
             abs_m_out[i] = am
             alpha_out[i] = np.nan
@@ -108,15 +135,30 @@ def step_quantities(t, z, contact, vimp, q, delta_out, f_n_out, abs_m_out, alpha
                 f_top = 0.0
             continue
         delta_dot = (x * vx + y * vy) / r
-        alpha_dot = (x * vy - y * vx) / (r * r)
-        if printed:
-            alpha_dot = alpha_dot * x * x
-        v_t = r * alpha_dot + r_spin * (om_coef * np.sin(wt))
         v_safe = vimp[i] if vimp[i] > v_floor else v_floor
         d = delta if delta > 0.0 else 0.0
         f = k * d * np.sqrt(d) * (1.0 + h * delta_dot / v_safe)
         f = f if f > 0.0 else 0.0
         f_n_out[i] = f
+        da = diamond_angle(x, y)
+        alpha_out[i] = da
+        if f > f_top:
+            f_top = f
+        if da < a_lo:
+            a_lo = da
+        if da > a_hi:
+            a_hi = da
+        if bounded:
+            am_b = m_inertia_b + m_force_b * f
+            if am_b < BOUND_FACTOR * m_top:
+                abs_m_out[i] = am_b
+                finite = finite and np.isfinite(f)
+                continue
+        alpha_dot = (x * vy - y * vx) / (r * r)
+        if printed:
+            alpha_dot = alpha_dot * x * x
+        v_t = r * alpha_dot + r_spin * (om_coef * np.sin(wt))
+        tdd = tdd_coef * np.cos(wt)
         a = abs(v_t)
         if law == _TANH:
             mu = cd * np.tanh(v_t / v0)
@@ -135,16 +177,8 @@ def step_quantities(t, z, contact, vimp, q, delta_out, f_n_out, abs_m_out, alpha
             mu = 0.0
         am = abs(inertia * tdd + r_moment * mu * f)
         abs_m_out[i] = am
-        da = diamond_angle(x, y)
-        alpha_out[i] = da
-        if f > f_top:
-            f_top = f
         if am > m_top:
             m_top = am
-        if da < a_lo:
-            a_lo = da
-        if da > a_hi:
-            a_hi = da
         finite = finite and np.isfinite(f) and np.isfinite(am)
     ext[E_DELTA] = d_top
     ext[E_F_N] = f_top

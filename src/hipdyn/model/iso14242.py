@@ -165,12 +165,16 @@ class WalkingCycle:
 
     def load_array(self, t) -> np.ndarray:
         """Vectorised :meth:`load` [N]."""
-        tm = np.mod(np.asarray(t, dtype=float), self.period)
+        tm = np.asarray(t, dtype=float)
+        # t mod T is t itself (exactly) inside the first period: skip the division
+        if not (tm.size and tm.min() >= 0.0 and tm.max() < self.period):
+            tm = np.mod(tm, self.period)
         b = self.breaks
         i = np.searchsorted(b, tm, side="right") - 1
-        c = self.coefficients[i]
-        d = tm - b[i]
-        return ((c[..., 0] * d + c[..., 1]) * d + c[..., 2]) * d + c[..., 3]
+        # one np.take of the (4, pieces) columns: a third of the time of indexing (pieces, 4)
+        c0, c1, c2, c3 = np.take(np.asarray(self._coefs).T, i, axis=1)
+        d = tm - np.take(b, i)
+        return ((c0 * d + c1) * d + c2) * d + c3
 
     # -- flexion / extension -------------------------------------------------------------
     def theta(self, t):
