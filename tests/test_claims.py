@@ -11,7 +11,7 @@ import pytest
 import xarray as xr
 
 from hipdyn.analysis import claims
-from hipdyn.analysis.timeseries import contacts, relative_spread, time_average
+from hipdyn.analysis.timeseries import contacts, moving_average, relative_spread, time_average
 from hipdyn.config import case_from_dataset
 from hipdyn.engines import simulate
 from hipdyn.io.case_dataset import to_dataset
@@ -493,3 +493,28 @@ def test_claims_table_html(yamls):
     assert page.count("<tr>") == 1 + len(res)
     assert 'class="verdict-yes">supported<' in page and 'class="verdict-none">not evaluated<' in page
     assert "C1" in page and "walking cycle" not in page and "no dataset for the fig10 case" in page
+
+
+@pytest.mark.parametrize("n, k, offset, scale", [
+    (100_001, 501, 5e7, 1e5),  # a cycle of P_max: a large mean, a small vibration
+    (1_000, 3, 0.0, 1.0),
+    (5_000, 999, 1.0, 1e-3),
+    (11, 11, 3.0, 1.0),  # window as long as the series
+    (12, 11, 3.0, 1.0),
+])
+def test_moving_average_is_the_zero_padded_convolution(n, k, offset, scale):
+    """The running-sum moving average equals np.convolve(y, ones(k) / k, "same") to 1e-14 of
+    max |y|, at the zero-padded ends too."""
+    rng = np.random.default_rng(n + k)
+    y = offset + scale * np.cumsum(rng.normal(size=n)) / math.sqrt(n) + scale * rng.normal(size=n)
+    got = moving_average(y, k)
+    ref = np.convolve(y, np.ones(k) / k, mode="same")
+    assert got.shape == ref.shape
+    assert np.max(np.abs(got - ref)) <= 1e-14 * np.max(np.abs(y))
+
+
+def test_moving_average_short_series_and_even_window():
+    assert np.array_equal(moving_average(np.array([1.0, 2.0, 6.0]), 5), np.full(3, 3.0))
+    assert moving_average(np.array([]), 5).size == 0
+    with pytest.raises(ValueError, match="window k = 4 must be odd"):
+        moving_average(np.arange(10.0), 4)

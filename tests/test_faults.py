@@ -169,6 +169,21 @@ def test_negative_normal_force_fails_check(cfg):
         run_checks(ds, traj)
 
 
+def test_finite_check_names_the_non_finite_variable(cfg):
+    """A NaN or an infinity in one variable fails the finite check by its name; finite values
+    whose sum overflows do not."""
+    traj = simulate(_short(cfg, t_end=0.002))
+    ds = to_dataset(traj)
+    big = ds.copy(deep=True)
+    big["f_y"][:] = 1e308  # finite, the sum is not
+    assert run_checks(big, traj)["check_finite"] == "pass"
+    for bad in (np.nan, np.inf):
+        broken = ds.copy(deep=True)
+        broken["moment"][7] = bad
+        with pytest.raises(PhysicsCheckError, match="physics check finite failed: non-finite values in moment$"):
+            run_checks(broken, traj)
+
+
 def test_atomic_write_keeps_old_file_on_failure(tmp_path, cfg):
     ds = to_dataset(simulate(_short(cfg, t_end=0.001)))
     p = write_netcdf(ds, tmp_path / "case.nc")

@@ -51,6 +51,17 @@ def energy_drift(traj: Trajectory) -> float:
     return float(np.max(np.abs(e / e[0] - 1.0)))
 
 
+def _all_finite(values: np.ndarray) -> bool:
+    """Whether every value of a float array is finite (True for other dtypes).  A finite
+    sum proves it without a boolean array of the whole series; a sum that overflows or meets
+    a NaN or an infinity is settled value by value."""
+    if values.dtype.kind != "f":
+        return True
+    with np.errstate(over="ignore", invalid="ignore"):
+        total = values.sum()
+    return bool(np.isfinite(total)) or bool(np.isfinite(values).all())
+
+
 def run_checks(ds: xr.Dataset, traj: Trajectory) -> dict:
     """Evaluate the checks, store them as ``check_*`` attributes of ``ds`` and raise
     :class:`PhysicsCheckError` on the first violated one.
@@ -67,8 +78,8 @@ def run_checks(ds: xr.Dataset, traj: Trajectory) -> dict:
     may_be_nan = ("alpha_min", "alpha_max", "mean_p_max_dyn", "dominant_frequency_p_max", "dominant_frequency_moment")
     bad = [
         name
-        for name, var in ds.data_vars.items()
-        if name not in may_be_nan and var.dtype.kind == "f" and not np.isfinite(var.values).all()
+        for name in ds.data_vars
+        if name not in may_be_nan and not _all_finite(ds.variables[name].values)
     ]
     results["check_finite"] = "pass" if not bad else f"fail: non-finite values in {', '.join(bad)}"
     pen = float(ds["peak_delta"]) / case.geometry.clearance

@@ -3,10 +3,10 @@
 The numba kernels of :mod:`hipdyn.engines.kernels` do the stepping, the event roots and the
 output grid, and stop at the first accepted step beyond the penetration bound or with a state
 that is not finite; this driver runs the segments between contact events, grows the step
-record, checks the budgets every :data:`~hipdyn.engines.base.CHECK_EVERY` steps and the
-states at each event, and returns the same :class:`~hipdyn.engines.base.Trajectory` as the solve_ivp
-engine (bit for bit where numba and numpy reach the same BLAS kernels; see the kernels'
-module notes).
+record, checks the budgets every :data:`~hipdyn.engines.base.CHECK_EVERY` steps (every
+:data:`QUIET_STRIDE` times that without progress calls) and the states at each event, and
+returns the same :class:`~hipdyn.engines.base.Trajectory` as the solve_ivp engine (bit for
+bit where numba and numpy reach the same BLAS kernels; see the kernels' module notes).
 """
 
 from __future__ import annotations
@@ -108,6 +108,8 @@ def _settings_vector(settings, t_bound, direction, pen_limit):
 
 #: with ``on_steps``, the step record is handed over once it holds more steps than this
 HANDOVER_STEPS = 1 << 18
+#: without a progress callback, the kernel runs up to this many times CHECK_EVERY steps per call
+QUIET_STRIDE = 16
 
 
 def simulate_compiled(case: Case, progress=None, on_steps=None):
@@ -160,7 +162,18 @@ def simulate_compiled(case: Case, progress=None, on_steps=None):
     advance = _ADVANCE[arithmetic_mode() == "fma-loops"]
 
     st[S_T] = case.t_start
-    ist[I_STOP] = CHECK_EVERY
+    # the kernel returns to Python after `stride` steps for the budgets and the progress
+    # calls (every CHECK_EVERY steps, as the default engine's recorder).  Without progress
+    # calls the stride doubles after each return up to QUIET_STRIDE times CHECK_EVERY,
+    # which saves the call overhead (about 10 us a return) and still checks the budgets
+    # after the first CHECK_EVERY steps; the step budget stops at the step count the
+    # default engine stops at, the first multiple of CHECK_EVERY above max_steps
+    stride = CHECK_EVERY
+    max_stride = CHECK_EVERY if progress is not None else CHECK_EVERY * QUIET_STRIDE
+    if on_steps is not None:  # the record is handed over at returns: keep them as frequent
+        max_stride = max(CHECK_EVERY, min(max_stride, HANDOVER_STEPS))
+    last_stop = (max_steps // CHECK_EVERY + 1) * CHECK_EVERY
+    ist[I_STOP] = min(stride, last_stop)
     rec.append(case.t_start, y)  # the initial state is a sample of the step record
     mode = FREE
     v_imp = 1.0
@@ -180,14 +193,16 @@ def simulate_compiled(case: Case, progress=None, on_steps=None):
         if not math.isfinite(st[S_H_ABS]):  # a NaN initial step: RK45 would retry it forever
             raise SimulationError(case.name, float(rec.t[rec.n - 1]), "nan")
         while True:
-            rec.reserve(CHECK_EVERY)
+            rec.reserve(max_stride)
             ist[I_REC] = rec.n
             code = advance(mode, p, tol, st, ist, y, f, K, y_old, Q, work, grid, grid_z, rec.t, rec.z)
             rec.n = int(ist[I_REC])
             if on_steps is not None and rec.n > HANDOVER_STEPS:
                 seg_start = _hand_over(rec, seg_start, mode == CONTACT, vimp_here, on_steps)
-            if ist[I_STEPS] >= ist[I_STOP]:  # every 1024 steps, as the default engine's recorder
-                ist[I_STOP] += CHECK_EVERY
+            if ist[I_STEPS] >= ist[I_STOP]:
+                stop = int(ist[I_STOP])
+                stride = min(2 * stride, max_stride)
+                ist[I_STOP] = min(stop + stride, last_stop) if stop < last_stop else stop + stride
                 t_here = float(rec.t[rec.n - 1])
                 if ist[I_STEPS] > max_steps:
                     raise SimulationError(case.name, t_here, "steps", value=int(ist[I_STEPS]), limit=max_steps)
