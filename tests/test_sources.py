@@ -36,3 +36,35 @@ def test_relative_imports_resolve_to_modules():
     assert "hipdyn.model.params" in sources.imported_modules("hipdyn.engines.base")  # from ..model.params import
     assert sources.module_file("hipdyn.model.params.Case") is None  # a class, not a module
     assert sources.module_file("hipdyn.config").name == "__init__.py"
+
+
+def test_imports_cache_is_used_and_invalidated_by_a_changed_file(tmp_path, monkeypatch):
+    """The names read from a module are kept on disk under its modification time and size:
+    a matching entry is taken as it is, an entry whose size or time differs is read again."""
+    import json
+
+    cache = tmp_path / "imports.json"
+    monkeypatch.setattr(sources, "IMPORTS_CACHE", cache)
+    monkeypatch.setattr(sources, "_disk", {"entries": None, "dirty": False})
+    sources.imported_modules.cache_clear()
+    real = _names(sources.code_of("hipdyn.engines.base"))
+    entries = json.loads(cache.read_text())
+    key, names = entries["hipdyn.engines.base"]
+    st = (sources.PACKAGE_DIR / "engines" / "base.py").stat()
+    assert key == [st.st_mtime_ns, st.st_size] and "hipdyn.model.params" in names
+
+    def reload(entry):
+        cache.write_text(json.dumps({**entries, "hipdyn.engines.base": entry}))
+        monkeypatch.setattr(sources, "_disk", {"entries": None, "dirty": False})
+        sources.imported_modules.cache_clear()
+        return sources.imported_modules("hipdyn.engines.base")
+
+    try:
+        assert reload([key, ["hipdyn.marker"]]) == {"hipdyn.marker"}  # a hit is not parsed again
+        assert "hipdyn.model.params" in reload([[key[0], key[1] + 1], ["hipdyn.marker"]])  # changed: parsed
+        cache.write_text("not json")
+        monkeypatch.setattr(sources, "_disk", {"entries": None, "dirty": False})
+        sources.imported_modules.cache_clear()
+        assert _names(sources.code_of("hipdyn.engines.base")) == real  # an unreadable cache is no cache
+    finally:
+        sources.imported_modules.cache_clear()

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import ast
 import functools
+import json
+import os
 from pathlib import Path
 
 PACKAGE_DIR = Path(__file__).resolve().parent
@@ -30,12 +32,57 @@ def module_file(name: str) -> Path | None:
     return path.with_suffix(".py") if path.with_suffix(".py").is_file() else None
 
 
+#: the imports read from each module, kept between processes as Python keeps bytecode:
+#: (modification time in ns, size) -> the names; a file that cannot be written is no cache
+IMPORTS_CACHE = PACKAGE_DIR / "__pycache__" / "hipdyn-imports.json"
+_disk = {"entries": None, "dirty": False}
+
+
+def _cached_entries() -> dict:
+    if _disk["entries"] is None:
+        try:
+            data = json.loads(IMPORTS_CACHE.read_text())
+            _disk["entries"] = data if isinstance(data, dict) else {}
+        except (OSError, ValueError):
+            _disk["entries"] = {}
+    return _disk["entries"]
+
+
+def _save_entries() -> None:
+    """Write the cache if it changed (atomically: concurrent jobs may write it too)."""
+    if not _disk["dirty"]:
+        return
+    _disk["dirty"] = False
+    try:
+        tmp = IMPORTS_CACHE.with_name(f"{IMPORTS_CACHE.name}.{os.getpid()}.tmp")
+        tmp.write_text(json.dumps(_disk["entries"], sort_keys=True))
+        os.replace(tmp, IMPORTS_CACHE)
+    except OSError:
+        pass
+
+
 @functools.cache
 def imported_modules(name: str) -> frozenset[str]:
     """The hipdyn names that module ``name`` imports, relative imports resolved; ``from P
-    import x`` gives both ``P`` and ``P.x`` (x may be a module).  Read once per process: the
-    workflow asks for several jobs' code at start-up."""
+    import x`` gives both ``P`` and ``P.x`` (x may be a module).  Read once per process (the
+    workflow asks for several jobs' code at start-up) and kept in :data:`IMPORTS_CACHE`
+    while the file's modification time and size stay the same (parsing the package takes
+    0.2-0.3 s, a cost every chunk job of a study would pay)."""
     path = module_file(name)
+    st = path.stat()
+    key = [st.st_mtime_ns, st.st_size]
+    entries = _cached_entries()
+    hit = entries.get(name)
+    if isinstance(hit, list) and len(hit) == 2 and hit[0] == key:
+        return frozenset(hit[1])
+    found = _parse_imports(name, path)
+    entries[name] = [key, sorted(found)]
+    _disk["dirty"] = True
+    return found
+
+
+def _parse_imports(name: str, path: Path) -> frozenset[str]:
+    """:func:`imported_modules` read from the source with :mod:`ast`."""
     package = name if path.name == "__init__.py" else name.rpartition(".")[0]
     out = set()
     for node in ast.walk(ast.parse(path.read_text(), str(path))):
@@ -67,6 +114,7 @@ def code_of(*entry_modules: str) -> list[Path]:
         seen[name] = path
         todo += [".".join(name.split(".")[:k]) for k in range(1, name.count(".") + 1)]
         todo += sorted(imported_modules(name))
+    _save_entries()
     files = set(seen.values())
     for folder in {p.parent for p in seen.values()}:
         files.update(p for p in folder.iterdir() if p.suffix in DATA_SUFFIXES)
