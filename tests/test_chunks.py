@@ -256,3 +256,32 @@ def test_a_study_without_its_own_notebook_is_drawn_by_the_generic_one(tmp_path):
         ["chunk-000.json", "chunk-001.json"]
     with xr.open_dataset(tmp_path / "results" / "studies" / "mine.nc") as ds:
         assert ds.sizes["geometry__radial_clearance_um"] == 3 and np.all(np.isfinite(ds["max_p_max"]))
+
+
+@pytest.mark.parametrize("case_name, t_end", [("fig08c", 0.06), ("fig08a", 0.15)])
+def test_summary_series_give_the_summary_of_the_full_dataset(cfg, case_name, t_end):
+    """to_dataset(series="summary"), what a grid point without kept time series builds, holds
+    the full dataset's values of its series, scalars and events bit for bit, and gives the
+    same point summary (fig08c: impacts; fig08a to 0.15 s: the seat and its oscillation)."""
+    import dataclasses
+    import math
+
+    from hipdyn.analysis.studies import summarize
+    from hipdyn.io.case_dataset import SUMMARY_SERIES, VARIABLES
+
+    base = cfg.case(case_name)
+    case = dataclasses.replace(base, t_end=t_end, solver=dataclasses.replace(base.solver, engine="compiled"))
+    traj = simulate(case)
+    full = to_dataset(traj, cfg.analysis, spectra=False)
+    lean = to_dataset(traj, cfg.analysis, spectra=False, series="summary")
+    assert set(full.data_vars) - set(lean.data_vars) == set(VARIABLES) - set(SUMMARY_SERIES)
+    for v in lean.data_vars:
+        x, y = lean[v].values, full[v].values
+        assert np.array_equal(x, y, equal_nan=x.dtype.kind == "f"), v
+    a, b = summarize(lean), summarize(full)
+    assert a.keys() == b.keys()
+    assert all(a[k] == b[k] or (math.isnan(a[k]) and math.isnan(b[k])) for k in a), (a, b)
+    if case_name == "fig08a":
+        assert math.isfinite(a["p_max_oscillation"]) and math.isfinite(a["p_max_at_probe"])
+    with pytest.raises(ValueError, match="series 'some' is not 'all' or 'summary'"):
+        to_dataset(traj, cfg.analysis, series="some")

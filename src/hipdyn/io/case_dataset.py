@@ -47,6 +47,12 @@ VARIABLES = {
     "moment": ("N m", "moment at the ball centre (Eq. 29)"),
 }
 
+#: the time series of a dataset built with ``series="summary"``: what a study's point
+#: summary reads (:func:`hipdyn.analysis.studies.summarize`), computed by
+#: :meth:`hipdyn.model.dynamics.Model.peak_quantities` (the values of the full dataset, bit
+#: for bit) without the other two dozen quantities
+SUMMARY_SERIES = ("in_contact", "f_n", "delta", "alpha", "p_max_dyn", "moment")
+
 #: the time coordinate of the time series: an elapsed time in seconds, without the reference
 #: date of a CF calendar time (standard_name time, axis T), which readers would decode as dates
 TIME_ATTRS = {"units": "s", "long_name": "time since heel strike"}
@@ -57,7 +63,8 @@ AUXILIARY = ("n_steps", "n_fev", "alpha_bin_lower", "alpha_bin_upper", "gait_pha
 
 
 def to_dataset(traj: Trajectory, analysis: dict | None = None, spectra: bool = True,
-               rev: str | None = None, peak_steps: PeakAccumulator | None = None) -> xr.Dataset:
+               rev: str | None = None, peak_steps: PeakAccumulator | None = None,
+               series: str = "all") -> xr.Dataset:
     """Build the Dataset of one case from its trajectory.
 
     Parameters
@@ -74,13 +81,26 @@ def to_dataset(traj: Trajectory, analysis: dict | None = None, spectra: bool = T
     peak_steps : PeakAccumulator, optional
         The steps the engine handed over while it integrated (``simulate(case,
         on_steps=peak_steps.add)``); ``traj.step_*`` are the steps after them.
+    series : {"all", "summary"}
+        The time series of :data:`VARIABLES`, or only those of :data:`SUMMARY_SERIES` (for
+        a study point whose time series is not kept: its summary is the same, a third of
+        the time); the scalars, events and attributes are the same either way.
     """
     case = traj.case
     model = Model(case)
-    d = model.derived(traj.grid_t, traj.grid_z, traj.grid_contact, traj.grid_vimp)
+    if series == "all":
+        d = model.derived(traj.grid_t, traj.grid_z, traj.grid_contact, traj.grid_vimp)
+        names = list(VARIABLES)
+    elif series == "summary":
+        d = model.peak_quantities(traj.grid_t, traj.grid_z, traj.grid_contact, traj.grid_vimp)
+        d["in_contact"] = np.asarray(traj.grid_contact, dtype=bool)
+        names = list(SUMMARY_SERIES)
+    else:
+        raise ValueError(f"to_dataset: series {series!r} is not 'all' or 'summary'")
     coords = {"time": ("time", traj.grid_t, TIME_ATTRS)}
     data_vars = {}
-    for name, (units, long_name) in VARIABLES.items():
+    for name in names:
+        units, long_name = VARIABLES[name]
         values = d[name].astype(np.int8) if name == "in_contact" else d[name]
         data_vars[name] = ("time", values, {"units": units, "long_name": long_name, **FLAGS.get(name, {})})
 

@@ -159,6 +159,9 @@ def run_chunk(cfg: Config, study_name: str, chunk: int, summaries_dir, out, case
         raise ValueError("run_chunk: cases_dir is needed for a study with keep_timeseries")
     code = code_sha256()
     rev = git_revision()
+    # a grid point whose time series is not kept needs only the series its summary reads;
+    # a variants item's claims read the whole dataset
+    series = "all" if keep or study.kind == "variants" else "summary"
     probe = probe_time(cfg)
     items, computed, reused, integration = {}, 0, 0, 0.0
     fingerprints = item_fingerprints(cfg, study_name, chunks[chunk], code)
@@ -185,7 +188,7 @@ def run_chunk(cfg: Config, study_name: str, chunk: int, summaries_dir, out, case
 
             try:
                 traj = simulate(case, on_steps=take if acc is not None else None)
-                ds = to_dataset(traj, cfg.analysis, spectra=keep, rev=rev, peak_steps=acc)
+                ds = to_dataset(traj, cfg.analysis, spectra=keep, rev=rev, peak_steps=acc, series=series)
             except (SimulationError, PhysicsCheckError) as exc:
                 raise ChunkError(f"{point_label(cfg, study_name, point)}: {exc}") from exc
             item_integration += traj.wall_time - peaks_s[0]
