@@ -24,7 +24,7 @@ rule study_chunk:
         STUDY_CHUNK_JSON,
     log:
         "results/logs/studies/{study}/{chunk}.log",
-    # wall time and peak memory of each chunk job (benchmarks/study_scale.py reads them)
+    # wall time and peak memory of each chunk job (benchmarks/bench_study.py reads them)
     benchmark:
         "results/benchmarks/studies/{study}/{chunk}.tsv"
     threads: 1
