@@ -228,3 +228,15 @@ def test_the_hipdyn_engine_starts_kernels_on_private_unix_sockets(tmp_path):
     assert history == "False"  # no shared ~/.ipython history database between kernels
     assert Path(ip).name == "kernel" and Path(ip).parent.name.startswith("hipdyn-kernel-")
     assert not Path(ip).parent.exists()  # the socket folder is gone with the kernel
+
+
+def test_the_engine_module_imports_before_papermill():
+    """`import hipdyn.papermill_engine` in a fresh process, before papermill: papermill loads
+    the engine's entry point while it is imported, which must not end in an import cycle;
+    the class imported and the one papermill registers are the same."""
+    code = ("from hipdyn.papermill_engine import IPCEngine\n"
+            "import papermill.engines as e\n"
+            "assert e.papermill_engines.get_engine('hipdyn') is IPCEngine, e.papermill_engines.get_engine('hipdyn')\n"
+            "assert issubclass(IPCEngine, e.NBClientEngine) and IPCEngine.__module__ == 'hipdyn.papermill_engine'\n")
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr

@@ -24,8 +24,9 @@ import shutil
 import tempfile
 from pathlib import Path
 
-from papermill.engines import NBClientEngine
 from traitlets.config import Config
+
+__all__ = ["IPCEngine", "ipc_config"]
 
 
 def ipc_config(folder: str | Path) -> Config:
@@ -33,17 +34,36 @@ def ipc_config(folder: str | Path) -> Config:
     return Config({"KernelManager": {"transport": "ipc", "ip": str(Path(folder) / "kernel")}})
 
 
-class IPCEngine(NBClientEngine):
-    """nbclient engine with kernels on Unix-domain sockets in a private temporary folder."""
+def _engine_class(base):
+    class IPCEngine(base):
+        """nbclient engine with kernels on Unix-domain sockets in a private temporary folder."""
 
-    @classmethod
-    def execute_managed_notebook(cls, nb_man, kernel_name, **kwargs):
-        # a short path: a Unix socket name is limited to about 107 bytes
-        folder = tempfile.mkdtemp(prefix="hipdyn-kernel-")
-        try:
-            kwargs.setdefault("config", ipc_config(folder))
-            # no IPython history: kernels started together would share one SQLite file
-            kwargs.setdefault("extra_arguments", ["--HistoryManager.enabled=False"])
-            return super().execute_managed_notebook(nb_man, kernel_name, **kwargs)
-        finally:
-            shutil.rmtree(folder, ignore_errors=True)
+        @classmethod
+        def execute_managed_notebook(cls, nb_man, kernel_name, **kwargs):
+            # a short path: a Unix socket name is limited to about 107 bytes
+            folder = tempfile.mkdtemp(prefix="hipdyn-kernel-")
+            try:
+                kwargs.setdefault("config", ipc_config(folder))
+                # no IPython history: kernels started together would share one SQLite file
+                kwargs.setdefault("extra_arguments", ["--HistoryManager.enabled=False"])
+                return super().execute_managed_notebook(nb_man, kernel_name, **kwargs)
+            finally:
+                shutil.rmtree(folder, ignore_errors=True)
+
+    IPCEngine.__module__ = __name__
+    IPCEngine.__qualname__ = "IPCEngine"
+    IPCEngine.execute_managed_notebook.__func__.__qualname__ = "IPCEngine.execute_managed_notebook"
+    return IPCEngine
+
+
+def __getattr__(name):
+    """``IPCEngine`` is built on first use.  papermill loads its engines' entry points (this
+    one among them) while it is imported, so a module importing papermill at its top would,
+    when imported before papermill, be asked for ``IPCEngine`` before defining it."""
+    if name != "IPCEngine":
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    from papermill.engines import NBClientEngine  # may ask this module for IPCEngine first
+
+    if "IPCEngine" not in globals():
+        globals()["IPCEngine"] = _engine_class(NBClientEngine)
+    return globals()["IPCEngine"]
