@@ -25,8 +25,8 @@ def moving_average(y: np.ndarray, k: int) -> np.ndarray:
     the ends, as ``np.convolve(y, np.ones(k) / k, mode="same")``); for a series shorter than
     the window, its mean.
 
-    Running sums instead of the convolution (O(n) instead of O(n k): 0.5 ms instead of 5-7
-    ms for a cycle of 100,001 samples and k = 501).  The sums run over the deviations from
+    Running sums instead of the convolution (O(n) instead of O(n k): about 1 ms instead of
+    6 ms for a cycle of 100,001 samples and k = 501).  The sums run over the deviations from
     the series' mean, so that their rounding error scales with the deviations, not with the
     mean: the result agrees with the convolution to about 1e-15 of max |y| (tested).
     """
@@ -41,8 +41,8 @@ def moving_average(y: np.ndarray, k: int) -> np.ndarray:
     c[0] = 0.0
     np.cumsum(y - mean, out=c[1:])
     h = k // 2
-    # sample i averages y[max(i - h, 0) : min(i + h + 1, n)]: c[hi] - c[lo] over that span,
-    # plus the mean times the span's length; the window is whole from i = h to n - h - 1
+    # sample i averages y[lo:hi], lo = max(i - h, 0), hi = min(i + h + 1, n): c[hi] - c[lo]
+    # plus the mean times hi - lo; the window is whole from i = h to n - h - 1
     out = np.empty(n)
     np.subtract(c[k:], c[: n + 1 - k], out=out[h: n - h])
     out[h: n - h] += k * mean

@@ -122,10 +122,11 @@ _JIT = {"cache": True, "error_model": "numpy"}
 _JIT_NO_NRT = dict(_JIT, _nrt=False)
 # the right-hand side and the stage sums, inlined into the steppers by numba itself: numba
 # compiles every jitted function on its own, and LLVM did not inline these calls, which
-# kept the stage sums and the right-hand side from overlapping in the CPU (the planar step
-# took a quarter longer, the spatial one 15-30 %).  Inlining changes no operation: the
-# steps are the same to the bit (tests/test_engine_compiled.py, benchmarks/RESULTS.md).
-# Inlining the load, omega or the scalar helpers as well made the step slower (code size).
+# kept the stage sums and the right-hand side from overlapping in the CPU (inlined, the
+# planar step takes a quarter to a third less time, the spatial one 10-25 % less).
+# Inlining changes no operation: the steps are the same to the bit
+# (tests/test_engine_compiled.py, benchmarks/RESULTS.md).  Inlining the load, omega or the
+# scalar helpers as well made the step slower (code size).
 _JIT_INLINE = dict(_JIT_NO_NRT, inline="always")
 
 
