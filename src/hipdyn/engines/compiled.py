@@ -112,6 +112,48 @@ HANDOVER_STEPS = 1 << 18
 QUIET_STRIDE = 16
 
 
+class _Budget:
+    """Where a compiled driver's kernel returns to Python, and the checks made there: the
+    step budget, the wall-time budget and the progress call.
+
+    The kernel runs until the step count ``ist[I_STOP]``; :attr:`first_stop` is the first
+    and :meth:`check` returns each next one.  With a progress callback the stops are every
+    CHECK_EVERY steps, as the default engine's recorder reports; without, the stride
+    doubles after each return up to ``QUIET_STRIDE * CHECK_EVERY`` (or ``cap``), which saves
+    the call overhead (about 10 us a return) and still checks the budgets after the first
+    CHECK_EVERY steps.  The step budget stops at the step count the default engine stops
+    at, the first multiple of CHECK_EVERY above ``max_steps``.
+    """
+
+    def __init__(self, name: str, solver, t_wall: float, progress=None, cap: int | None = None):
+        self.name = name
+        self.max_steps = solver.max_steps
+        self.max_wall = solver.max_wall_time
+        self.t_wall = t_wall
+        self.deadline = t_wall + solver.max_wall_time
+        self.progress = progress
+        self.max_stride = CHECK_EVERY if progress is not None else CHECK_EVERY * QUIET_STRIDE
+        if cap is not None:
+            self.max_stride = max(CHECK_EVERY, min(self.max_stride, cap))
+        self.stride = CHECK_EVERY
+        self.last_stop = (self.max_steps // CHECK_EVERY + 1) * CHECK_EVERY
+        self.first_stop = min(self.stride, self.last_stop)
+
+    def check(self, steps: int, stop: int, t_here: float) -> int:
+        """The checks at a return with ``steps`` >= ``stop`` steps done, at time ``t_here``
+        [s]; returns the next stop.  Raises SimulationError (kinds ``steps``, ``wall``)."""
+        self.stride = min(2 * self.stride, self.max_stride)
+        after = min(stop + self.stride, self.last_stop) if stop < self.last_stop else stop + self.stride
+        if steps > self.max_steps:
+            raise SimulationError(self.name, t_here, "steps", value=steps, limit=self.max_steps)
+        now = _time.perf_counter()
+        if now > self.deadline:
+            raise SimulationError(self.name, t_here, "wall", value=now - self.t_wall, limit=self.max_wall)
+        if self.progress is not None:
+            self.progress(t_here)
+        return after
+
+
 def simulate_compiled(case: Case, progress=None, on_steps=None):
     """Integrate one case with the compiled engine; same result type, budgets, failures
     and progress calls as :func:`hipdyn.engines.scipy_rk45.simulate_solve_ivp`.
@@ -138,8 +180,8 @@ def simulate_compiled(case: Case, progress=None, on_steps=None):
         Kinds ``solver``, ``steps``, ``wall``, ``nan``, ``penetration``.
     """
     t_wall = _time.perf_counter()
-    deadline = t_wall + case.solver.max_wall_time
-    max_steps = case.solver.max_steps
+    # the record is handed over at returns: with on_steps they come at least that often
+    budget = _Budget(case.name, case.solver, t_wall, progress, HANDOVER_STEPS if on_steps is not None else None)
     grid = output_grid(case.t_start, case.t_end, case.output_step)
     grid_z = np.empty((grid.size, 4))
     grid_contact = np.zeros(grid.size, dtype=bool)
@@ -162,18 +204,7 @@ def simulate_compiled(case: Case, progress=None, on_steps=None):
     advance = _ADVANCE[arithmetic_mode() == "fma-loops"]
 
     st[S_T] = case.t_start
-    # the kernel returns to Python after `stride` steps for the budgets and the progress
-    # calls (every CHECK_EVERY steps, as the default engine's recorder).  Without progress
-    # calls the stride doubles after each return up to QUIET_STRIDE times CHECK_EVERY,
-    # which saves the call overhead (about 10 us a return) and still checks the budgets
-    # after the first CHECK_EVERY steps; the step budget stops at the step count the
-    # default engine stops at, the first multiple of CHECK_EVERY above max_steps
-    stride = CHECK_EVERY
-    max_stride = CHECK_EVERY if progress is not None else CHECK_EVERY * QUIET_STRIDE
-    if on_steps is not None:  # the record is handed over at returns: keep them as frequent
-        max_stride = max(CHECK_EVERY, min(max_stride, HANDOVER_STEPS))
-    last_stop = (max_steps // CHECK_EVERY + 1) * CHECK_EVERY
-    ist[I_STOP] = min(stride, last_stop)
+    ist[I_STOP] = budget.first_stop
     rec.append(case.t_start, y)  # the initial state is a sample of the step record
     mode = FREE
     v_imp = 1.0
@@ -193,24 +224,14 @@ def simulate_compiled(case: Case, progress=None, on_steps=None):
         if not math.isfinite(st[S_H_ABS]):  # a NaN initial step: RK45 would retry it forever
             raise SimulationError(case.name, float(rec.t[rec.n - 1]), "nan")
         while True:
-            rec.reserve(max_stride)
+            rec.reserve(budget.max_stride)
             ist[I_REC] = rec.n
             code = advance(mode, p, tol, st, ist, y, f, K, y_old, Q, work, grid, grid_z, rec.t, rec.z)
             rec.n = int(ist[I_REC])
             if on_steps is not None and rec.n > HANDOVER_STEPS:
                 seg_start = _hand_over(rec, seg_start, mode == CONTACT, vimp_here, on_steps)
             if ist[I_STEPS] >= ist[I_STOP]:
-                stop = int(ist[I_STOP])
-                stride = min(2 * stride, max_stride)
-                ist[I_STOP] = min(stop + stride, last_stop) if stop < last_stop else stop + stride
-                t_here = float(rec.t[rec.n - 1])
-                if ist[I_STEPS] > max_steps:
-                    raise SimulationError(case.name, t_here, "steps", value=int(ist[I_STEPS]), limit=max_steps)
-                now = _time.perf_counter()
-                if now > deadline:
-                    raise SimulationError(case.name, t_here, "wall", value=now - t_wall, limit=case.solver.max_wall_time)
-                if progress is not None:
-                    progress(t_here)
+                ist[I_STOP] = budget.check(int(ist[I_STEPS]), int(ist[I_STOP]), float(rec.t[rec.n - 1]))
             if code in (RUNNING, BUFFER_FULL):
                 continue
             break

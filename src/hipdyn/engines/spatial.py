@@ -327,14 +327,12 @@ def simulate_spatial_compiled(case: SpatialCase, progress=None) -> Trajectory:
         Kinds ``solver``, ``steps``, ``wall``, ``nan``, ``penetration``.
     """
     from . import spatial_kernels as sk
-    from .base import CHECK_EVERY
-    from .compiled import _Store
+    from .compiled import _Budget, _Store
     from .kernels import I_GRID, I_NFEV, I_REC, I_STEPS, I_STOP, S_H_ABS, S_T, pack_params, with_impact_velocity
 
     base = case.base
     t_wall = _time.perf_counter()
-    deadline = t_wall + base.solver.max_wall_time
-    max_steps = base.solver.max_steps
+    budget = _Budget(case.name, base.solver, t_wall, progress)
     grid = output_grid(base.t_start, base.t_end, base.output_step)
     grid_z = np.empty((grid.size, 6))
     grid_contact = np.zeros(grid.size, dtype=bool)
@@ -363,7 +361,7 @@ def simulate_spatial_compiled(case: SpatialCase, progress=None) -> Trajectory:
     work = np.empty((4, 6))
 
     st[S_T] = base.t_start
-    ist[I_STOP] = CHECK_EVERY
+    ist[I_STOP] = budget.first_stop
     rec.append(base.t_start, y)
     mode, v_imp = FREE, 1.0
     n_segments = 0
@@ -382,20 +380,12 @@ def simulate_spatial_compiled(case: SpatialCase, progress=None) -> Trajectory:
         if not math.isfinite(st[S_H_ABS]):  # a NaN initial step: RK45 would retry it forever
             raise SimulationError(case.name, float(rec.t[rec.n - 1]), "nan")
         while True:
-            rec.reserve(CHECK_EVERY)
+            rec.reserve(budget.max_stride)
             ist[I_REC] = rec.n
             code = advance(mode, p, q, tol, st, ist, y, f, K, y_old, Q, work, grid, grid_z, rec.t, rec.z)
             rec.n = int(ist[I_REC])
             if ist[I_STEPS] >= ist[I_STOP]:
-                ist[I_STOP] += CHECK_EVERY
-                t_here = float(rec.t[rec.n - 1])
-                if ist[I_STEPS] > max_steps:
-                    raise SimulationError(case.name, t_here, "steps", value=int(ist[I_STEPS]), limit=max_steps)
-                now = _time.perf_counter()
-                if now > deadline:
-                    raise SimulationError(case.name, t_here, "wall", value=now - t_wall, limit=base.solver.max_wall_time)
-                if progress is not None:
-                    progress(t_here)
+                ist[I_STOP] = budget.check(int(ist[I_STEPS]), int(ist[I_STOP]), float(rec.t[rec.n - 1]))
             if code in (sk.RUNNING, sk.BUFFER_FULL):
                 continue
             break

@@ -172,7 +172,7 @@ class WalkingCycle:
         b = self.breaks
         i = np.searchsorted(b, tm, side="right") - 1
         # one np.take of the (4, pieces) columns: a third of the time of indexing (pieces, 4)
-        c0, c1, c2, c3 = np.take(np.asarray(self._coefs).T, i, axis=1)
+        c0, c1, c2, c3 = np.take(self.coefficients.T, i, axis=1)
         d = tm - np.take(b, i)
         return ((c0 * d + c1) * d + c2) * d + c3
 
