@@ -5,7 +5,8 @@ An interrupted or failed write leaves either the old complete file or none (the
 temporary file is removed on any error, including KeyboardInterrupt).  A process killed
 outright (SIGKILL, power loss) cannot remove its temporary file; its name carries the
 writer's process id and host, so the next write of the same target removes those of
-writers on this host that no longer run.
+writers on this host that no longer run.  :func:`write_json` writes JSON that way (the
+study summaries and chunk files).
 
 :func:`check_output` refuses an output path that cannot be written before any work is
 done; :func:`writing` turns a failed write into one :class:`OutputError` line naming the
@@ -15,6 +16,7 @@ path and the reason.
 from __future__ import annotations
 
 import contextlib
+import json
 import os
 import shutil
 import socket
@@ -125,3 +127,10 @@ def atomic_path(path):
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
         raise
+
+
+def write_json(data: dict, path) -> Path:
+    """Write ``data`` as JSON atomically (NaN as ``NaN``, floats exactly as Python reprs them)."""
+    with atomic_path(path) as tmp:
+        Path(tmp).write_text(json.dumps(data, indent=1, allow_nan=True) + "\n")
+    return Path(path)

@@ -31,7 +31,7 @@ from ..analysis.studies import item_summary
 from ..config import Config, ConfigError
 from ..engines import SimulationError, simulate
 from ..model.dynamics import Model
-from .atomic import atomic_path
+from .atomic import write_json
 from .case_dataset import to_dataset
 from .netcdf import write_netcdf
 from .provenance import git_revision, sha256
@@ -107,13 +107,6 @@ def read_summary(path: Path) -> dict | None:
     except (OSError, ValueError):
         return None
     return data if isinstance(data, dict) and data.get("format") == SUMMARY_FORMAT else None
-
-
-def write_json(data: dict, path: Path) -> Path:
-    """Write ``data`` as JSON atomically (NaN as ``NaN``, floats exactly as Python reprs them)."""
-    with atomic_path(path) as tmp:
-        Path(tmp).write_text(json.dumps(data, indent=1, allow_nan=True) + "\n")
-    return Path(path)
 
 
 def run_chunk(cfg: Config, study_name: str, chunk: int, summaries_dir, out, cases_dir=None, log=None) -> dict:

@@ -9,7 +9,7 @@ import json
 from pathlib import Path
 
 from ..analysis.wear_study import gather
-from .atomic import atomic_path
+from .atomic import write_json
 from .provenance import global_attributes, iso_duration, set_content_types, sha256
 
 #: variables of the study dataset that are not simulation results (ACDD coverage_content_type)
@@ -45,11 +45,7 @@ def chunk_fingerprint(cfg, chunk: str) -> str:
 
 def write_chunk(summaries: list[dict], fingerprint: str, path) -> Path:
     """Write a chunk's summaries as JSON, atomically (all or nothing)."""
-    path = Path(path)
-    with atomic_path(path) as tmp:
-        Path(tmp).write_text(json.dumps({"fingerprint": fingerprint, "points": summaries}, indent=1, allow_nan=True)
-                             + "\n")
-    return path
+    return write_json({"fingerprint": fingerprint, "points": summaries}, path)
 
 
 def read_chunks(cfg, paths: dict) -> dict:
