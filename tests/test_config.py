@@ -287,6 +287,25 @@ def test_duplicate_yaml_key_is_refused_naming_file_line_and_key(tmp_path):
     assert f"{p}, line {line}: key 'fig08b' appears twice" in msg and "\n" not in msg
 
 
+def test_libyaml_and_python_parsers_read_the_same_documents():
+    """Configurations are parsed by libyaml when PyYAML has it, by PyYAML's own parser when
+    libyaml refuses the text (for its messages): both must build the same objects from every
+    YAML file of the project, and both refuse a duplicate key at the same line."""
+    from hipdyn.config import loading
+
+    if loading._FastUniqueKeyLoader is loading._UniqueKeyLoader:
+        pytest.skip("PyYAML without libyaml: one parser only")
+    files = sorted({*ROOT.glob("config/**/*.yaml"), *ROOT.glob("profiles/**/*.yaml"), *ROOT.glob("src/**/*.yaml")})
+    assert CONFIG in files and len(files) >= 3
+    for f in files:
+        text = f.read_text()
+        assert loading._parse(loading._FastUniqueKeyLoader, text, f.name) == loading._parse(loading._UniqueKeyLoader, text, f.name), f
+    dup = "a: 1\nb:\n  c: 2\n  c: 3\n"
+    for cls in (loading._FastUniqueKeyLoader, loading._UniqueKeyLoader):
+        with pytest.raises(ConfigError, match=r"^dup\.yaml, line 4: key 'c' appears twice in this mapping \(first at line 3\)"):
+            loading._parse(cls, dup, "dup.yaml")
+
+
 def test_table2_time_outside_a_case_span_is_refused(config_data):
     """Table 2 reads each of its cases at analysis.table2_time_s: a time outside a case's span
     would take the nearest sample silently."""

@@ -26,6 +26,9 @@ from .wear_study import wear_study_of
 
 #: YAML emitter of the case fingerprints: libyaml's when available, same text as yaml.SafeDumper
 _YAML_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
+#: YAML parser: libyaml's when available (about six times faster than the pure-Python one
+#: on these files, the same documents and the same error marks)
+_YAML_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
 class Config:
@@ -325,9 +328,9 @@ class Config:
         )
 
 
-class _UniqueKeyLoader(yaml.SafeLoader):
-    """PyYAML's safe loader, refusing a mapping that holds the same key twice (plain YAML
-    keeps the last value silently)."""
+class _UniqueKeys:
+    """Refuse a mapping that holds the same key twice (plain YAML keeps the last value
+    silently); mixed into PyYAML's safe loaders."""
 
     def construct_mapping(self, node, deep=False):
         seen = {}
@@ -342,16 +345,47 @@ class _UniqueKeyLoader(yaml.SafeLoader):
         return super().construct_mapping(node, deep=deep)
 
 
+class _UniqueKeyLoader(_UniqueKeys, yaml.SafeLoader):
+    """PyYAML's pure-Python safe loader with :class:`_UniqueKeys`: the one whose syntax
+    errors say what it found (``expected ',' or ']', but got ':'``)."""
+
+
 _UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _UniqueKeyLoader.construct_mapping)
 
+if hasattr(yaml, "CSafeLoader"):
 
-def read_yaml(text: str, name: str = "config"):
-    """Parse configuration text with :class:`_UniqueKeyLoader`; one-line :class:`ConfigError`
-    naming the file (``name``), the line and the problem."""
-    loader = _UniqueKeyLoader(text)
+    class _FastUniqueKeyLoader(_UniqueKeys, yaml.CSafeLoader):
+        """libyaml's safe loader with :class:`_UniqueKeys`: the same documents and key marks
+        as :class:`_UniqueKeyLoader`, about six times faster."""
+
+    _FastUniqueKeyLoader.add_constructor(
+        yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _FastUniqueKeyLoader.construct_mapping
+    )
+else:  # PyYAML built without libyaml
+    _FastUniqueKeyLoader = _UniqueKeyLoader
+
+
+def _parse(loader_class, text: str, name: str):
+    loader = loader_class(text)
     loader.name = name
     try:
         return loader.get_single_data()
+    finally:
+        loader.dispose()
+
+
+def read_yaml(text: str, name: str = "config"):
+    """Parse configuration text, refusing duplicate keys; one-line :class:`ConfigError`
+    naming the file (``name``), the line and the problem.
+
+    libyaml parses; text it refuses is parsed again by the pure-Python parser, whose
+    messages name what it found where it expected something else."""
+    try:
+        return _parse(_FastUniqueKeyLoader, text, name)
+    except yaml.YAMLError:
+        pass
+    try:
+        return _parse(_UniqueKeyLoader, text, name)
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         where = f"{name}, line {mark.line + 1}, column {mark.column + 1}" if mark else name
@@ -360,8 +394,6 @@ def read_yaml(text: str, name: str = "config"):
         raise ConfigError(f"{where}: not valid YAML: {problem}{context}".replace("\n", " ")) from None
     except yaml.YAMLError as exc:
         raise ConfigError(f"{name}: not valid YAML: {exc}".replace("\n", " ")) from None
-    finally:
-        loader.dispose()
 
 
 def load_config(path, name: str | None = None) -> Config:
@@ -405,7 +437,7 @@ def case_from_record(text: str) -> Case:
     """The :class:`Case` a dataset was computed from, rebuilt from the case configuration it
     records (``case_config_yaml``, see :meth:`Config.case_yaml`), so that mass, K_a, ... are
     those of the run."""
-    cc = yaml.safe_load(text)
+    cc = yaml.load(text, Loader=_YAML_LOADER)
     name = cc["case"]
     cfg = Config({"defaults": cc["parameters"], "cases": {name: {}}, "iso14242": cc["iso14242"]})
     return cfg.case(name)

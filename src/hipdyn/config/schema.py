@@ -22,7 +22,7 @@ from pathlib import Path
 import yaml
 
 SCHEMA_PATH = Path(__file__).resolve().with_name("config.schema.yaml")
-SCHEMA: dict = yaml.safe_load(SCHEMA_PATH.read_text())
+SCHEMA: dict = yaml.load(SCHEMA_PATH.read_text(), Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
 
 #: the keywords :func:`check` understands; a schema using another one is refused at import
 KEYWORDS = {
