@@ -7,9 +7,11 @@ from __future__ import annotations
 import copy
 import csv
 import html.parser
+import os
 import re
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import papermill as pm
@@ -228,6 +230,38 @@ def test_the_hipdyn_engine_starts_kernels_on_private_unix_sockets(tmp_path):
     assert history == "False"  # no shared ~/.ipython history database between kernels
     assert Path(ip).name == "kernel" and Path(ip).parent.name.startswith("hipdyn-kernel-")
     assert not Path(ip).parent.exists()  # the socket folder is gone with the kernel
+
+
+def test_a_kernel_that_hangs_at_exit_is_terminated_with_the_notebook_complete(tmp_path):
+    """ipykernel 7 can hang at its shutdown (its control thread waits up to 10 s on a flush
+    that the stopped IOPub thread never does): the engine's kernels get SIGTERM
+    SHUTDOWN_WAIT_S / 2 after the shutdown request, not jupyter_client's 2.5 s.  A kernel made
+    to hang at exit for a minute is terminated, and the executed notebook and the file its
+    last cell wrote are complete."""
+    import nbformat
+
+    from hipdyn.papermill_engine import SHUTDOWN_WAIT_S, ipc_config
+
+    assert ipc_config(tmp_path).KernelManager.shutdown_wait_time == SHUTDOWN_WAIT_S < 5.0
+    written = tmp_path / "written.txt"
+    nb = nbformat.v4.new_notebook()
+    nb.cells = [nbformat.v4.new_code_cell("import atexit, os, time\natexit.register(time.sleep, 60)\nprint(os.getpid())"),
+                nbformat.v4.new_code_cell(f"with open({str(written)!r}, 'w') as fh:\n    fh.write('done')\nprint('last')")]
+    nbformat.write(nb, tmp_path / "in.ipynb")
+    out = tmp_path / "out.ipynb"
+    t = time.monotonic()
+    res = subprocess.run([str(Path(sys.executable).parent / "papermill"), str(tmp_path / "in.ipynb"), str(out),
+                          "-k", "hipdyn", "--engine", "hipdyn", "--no-progress-bar", "--log-level", "DEBUG"],
+                         capture_output=True, text=True, timeout=120)
+    elapsed = time.monotonic() - t
+    assert res.returncode == 0, res.stderr[-2000:]
+    assert "Kernel is taking too long to finish, terminating" in res.stderr
+    assert elapsed < 40, elapsed  # terminated, not waited for: its exit would take 60 s
+    cells = nbformat.read(out, as_version=4).cells
+    pid = int(cells[0].outputs[0]["text"])
+    assert cells[1].outputs[0]["text"] == "last\n" and written.read_text() == "done"
+    with pytest.raises(ProcessLookupError):
+        os.kill(pid, 0)
 
 
 def test_the_engine_module_imports_before_papermill():

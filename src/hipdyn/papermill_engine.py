@@ -29,9 +29,15 @@ from traitlets.config import Config
 __all__ = ["IPCEngine", "ipc_config"]
 
 
+#: [s] from the shutdown request to SIGTERM is half of it, to SIGKILL all of it
+SHUTDOWN_WAIT_S = 1.0
+
+
 def ipc_config(folder: str | Path) -> Config:
-    """Kernel-manager configuration: ipc transport, socket files ``folder/kernel-1`` .. ``-5``."""
-    return Config({"KernelManager": {"transport": "ipc", "ip": str(Path(folder) / "kernel")}})
+    """Kernel-manager configuration: ipc transport, socket files ``folder/kernel-1`` .. ``-5``,
+    and a shutdown that waits :data:`SHUTDOWN_WAIT_S` instead of jupyter_client's 5 s."""
+    return Config({"KernelManager": {"transport": "ipc", "ip": str(Path(folder) / "kernel"),
+                                     "shutdown_wait_time": SHUTDOWN_WAIT_S}})
 
 
 def _engine_class(base):
