@@ -439,7 +439,7 @@ properties:
                 one of checked source, no wear volume (NaN) but the load-sliding integral
               $ref: "#/$defs/positive"
       chunk_size:
-        description: "points per chunk job (one process runs them one after another); default 6"
+        description: "wear-study points per chunk job (one process runs them one after another); default 6, as each point runs several cycles (the parameter studies' chunk_size defaults to 50)"
         type: integer
         minimum: 1
         maximum: 1000
