@@ -11,11 +11,19 @@ the same instant.
 
 The engine registered here as ``hipdyn`` (entry point group ``papermill.engine`` in
 pyproject.toml; use it with ``papermill --engine hipdyn``) is papermill's own nbclient
-engine with one change: the kernel manager uses ZeroMQ's ``ipc`` transport and the socket
-files live in a fresh private temporary folder of this process, removed afterwards.  Names
-in a folder nobody else uses cannot collide, and nothing listens on a network port.  The
-kernel also keeps no IPython history, so concurrent kernels do not share
-``~/.ipython/profile_default/history.sqlite``.
+engine with these changes:
+
+- the kernel manager uses ZeroMQ's ``ipc`` transport and the socket files live in a fresh
+  private temporary folder of this process, removed afterwards.  Names in a folder nobody
+  else uses cannot collide, and nothing listens on a network port;
+- the kernel keeps no IPython history, so concurrent kernels do not share
+  ``~/.ipython/profile_default/history.sqlite``;
+- a kernel that has not exited 0.5 s after the shutdown request gets SIGTERM
+  (:data:`SHUTDOWN_WAIT_S`; jupyter_client waits 2.5 s).  ipykernel 7.4 often hangs at
+  shutdown: its control thread, having answered the request, waits up to 10 s on a stdout
+  flush that the IOPub thread, already stopped, never does.  The notebook is complete by
+  then (its last cell has run and its outputs are in), and a healthy kernel exits in
+  0.1-0.4 s.
 """
 
 from __future__ import annotations

@@ -26,8 +26,8 @@ from .wear_study import wear_study_of
 
 #: YAML emitter of the case fingerprints: libyaml's when available, same text as yaml.SafeDumper
 _YAML_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
-#: YAML parser: libyaml's when available (about six times faster than the pure-Python one
-#: on these files, the same documents and the same error marks)
+#: YAML parser of recorded case configurations: libyaml's when available (the same
+#: documents as the pure-Python parser, several times faster)
 _YAML_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
@@ -356,7 +356,7 @@ if hasattr(yaml, "CSafeLoader"):
 
     class _FastUniqueKeyLoader(_UniqueKeys, yaml.CSafeLoader):
         """libyaml's safe loader with :class:`_UniqueKeys`: the same documents and key marks
-        as :class:`_UniqueKeyLoader`, about six times faster."""
+        as :class:`_UniqueKeyLoader`, several times faster (the schema: 3 ms instead of 26 ms)."""
 
     _FastUniqueKeyLoader.add_constructor(
         yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _FastUniqueKeyLoader.construct_mapping
