@@ -17,7 +17,7 @@ from ..analysis.peaks import PeakAccumulator, alpha_bin_statistics, peaks
 from ..analysis.spectra import GAIT_PHASES, dominant_frequencies
 from ..engines.base import EVENT_NAMES, Trajectory
 from ..model.dynamics import Model
-from .provenance import global_attributes, iso_duration, set_content_types, sha256
+from .provenance import CONTACT_FLAGS, TIME_ATTRS, global_attributes, iso_duration, set_content_types, sha256
 
 # name -> (units, long_name); SI throughout
 VARIABLES = {
@@ -53,11 +53,8 @@ VARIABLES = {
 #: for bit) without the other two dozen quantities
 SUMMARY_SERIES = ("in_contact", "f_n", "delta", "alpha", "p_max_dyn", "moment")
 
-#: the time coordinate of the time series: an elapsed time in seconds, without the reference
-#: date of a CF calendar time (standard_name time, axis T), which readers would decode as dates
-TIME_ATTRS = {"units": "s", "long_name": "time since heel strike"}
 #: CF flag attributes of the variables that hold a state rather than a quantity
-FLAGS = {"in_contact": {"flag_values": np.array([0, 1], np.int8), "flag_meanings": "free_flight contact"}}
+FLAGS = {"in_contact": CONTACT_FLAGS}
 #: ACDD coverage_content_type of the variables that are not simulation results
 AUXILIARY = ("n_steps", "n_fev", "alpha_bin_lower", "alpha_bin_upper", "gait_phase_start", "gait_phase_end")
 

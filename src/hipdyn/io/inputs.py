@@ -17,7 +17,7 @@ import yaml
 
 from ..config import Config
 from .netcdf import write_netcdf
-from .provenance import global_attributes, iso_duration, set_content_types, sha256
+from .provenance import TIME_ATTRS, global_attributes, iso_duration, set_content_types, sha256
 
 DEFAULT_STEP_S = 1.0e-3
 
@@ -79,7 +79,7 @@ def inputs_dataset(cfg: Config, step: float = DEFAULT_STEP_S) -> xr.Dataset:
         name: ("time", values[name], {"units": units, "long_name": long_name})
         for name, (units, long_name) in VARIABLES.items()
     }
-    coords = {"time": ("time", t, {"units": "s", "long_name": "time since heel strike"})}
+    coords = {"time": ("time", t, TIME_ATTRS)}
     ds = xr.Dataset(data_vars, coords=coords)
     text = cycle_yaml(cfg)
     ds.attrs = global_attributes(

@@ -1,5 +1,6 @@
 """Where a dataset comes from: the git revision of the source tree, SHA-256 fingerprints,
-and the CF/ACDD global attributes every hipdyn dataset carries."""
+the CF/ACDD global attributes every hipdyn dataset carries, and the attributes of the time
+coordinate and contact flag shared by the planar and spatial datasets."""
 
 from __future__ import annotations
 
@@ -10,9 +11,17 @@ import subprocess
 from decimal import Decimal
 from pathlib import Path
 
+import numpy as np
+
 from .. import DOI, REFERENCE, __version__
 
 CONVENTIONS = "CF-1.10, ACDD-1.3"
+
+#: the time coordinate of the time series: an elapsed time in seconds, without the reference
+#: date of a CF calendar time (standard_name time, axis T), which readers would decode as dates
+TIME_ATTRS = {"units": "s", "long_name": "time since heel strike"}
+#: CF flag attributes of the contact flag ``in_contact`` (0 free flight, 1 contact)
+CONTACT_FLAGS = {"flag_values": np.array([0, 1], np.int8), "flag_meanings": "free_flight contact"}
 
 #: the ACDD ``keywords`` of every hipdyn dataset (more are added per dataset type)
 KEYWORDS = ("hip implant", "artificial hip joint", "ceramic-on-ceramic", "contact mechanics",

@@ -10,10 +10,7 @@ import json
 import numpy as np
 import xarray as xr
 
-from .provenance import global_attributes, iso_duration, set_content_types, sha256
-
-TIME_ATTRS = {"units": "s", "long_name": "time since heel strike"}
-FLAGS = {"flag_values": np.array([0, 1], np.int8), "flag_meanings": "free_flight contact"}
+from .provenance import CONTACT_FLAGS, TIME_ATTRS, global_attributes, iso_duration, set_content_types, sha256
 
 
 def _ident(kind: str, attrs: dict) -> str:
@@ -47,7 +44,7 @@ def spatial_dataset(traj, d: dict, attrs: dict, what: str, command: str, rev: st
          "moment": (("component", "time"), d["moment"],
                     {"units": "N m", "long_name": "moment driving the prescribed rotation, cup frame"}),
          "in_contact": ("time", d["in_contact"].astype(np.int8),
-                        {"units": "1", "long_name": "1 in contact mode, 0 in free flight", **FLAGS})},
+                        {"units": "1", "long_name": "1 in contact mode, 0 in free flight", **CONTACT_FLAGS})},
         coords={"time": ("time", t, TIME_ATTRS),
                 "component": ("component", ["x", "y", "z"],
                               {"long_name": "axis of the cup frame (x anterior, y superior, z lateral)"})})
