@@ -20,15 +20,12 @@ import yaml
 from ..model.iso14242 import CycleError, WalkingCycle
 from ..model.params import Case, ContactLaw, Equations, Friction, Geometry, Kinematics, Material, ModeSettings, Solver
 from .resources import check_resources
-from .schema import ConfigError, check, deep_merge
+from .schema import YAML_LOADER, ConfigError, check, deep_merge
 from .studies import study_config_data, study_point_error, studies_of
 from .wear_study import wear_study_of
 
 #: YAML emitter of the case fingerprints: libyaml's when available, same text as yaml.SafeDumper
 _YAML_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
-#: YAML parser of recorded case configurations: libyaml's when available (the same
-#: documents as the pure-Python parser, several times faster)
-_YAML_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
 class Config:
@@ -352,11 +349,11 @@ class _UniqueKeyLoader(_UniqueKeys, yaml.SafeLoader):
 
 _UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _UniqueKeyLoader.construct_mapping)
 
-if hasattr(yaml, "CSafeLoader"):
+if YAML_LOADER is not yaml.SafeLoader:
 
-    class _FastUniqueKeyLoader(_UniqueKeys, yaml.CSafeLoader):
+    class _FastUniqueKeyLoader(_UniqueKeys, YAML_LOADER):
         """libyaml's safe loader with :class:`_UniqueKeys`: the same documents and key marks
-        as :class:`_UniqueKeyLoader`, several times faster (the schema: 3 ms instead of 26 ms)."""
+        as :class:`_UniqueKeyLoader`, several times faster."""
 
     _FastUniqueKeyLoader.add_constructor(
         yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _FastUniqueKeyLoader.construct_mapping
@@ -437,7 +434,7 @@ def case_from_record(text: str) -> Case:
     """The :class:`Case` a dataset was computed from, rebuilt from the case configuration it
     records (``case_config_yaml``, see :meth:`Config.case_yaml`), so that mass, K_a, ... are
     those of the run."""
-    cc = yaml.load(text, Loader=_YAML_LOADER)
+    cc = yaml.load(text, Loader=YAML_LOADER)
     name = cc["case"]
     cfg = Config({"defaults": cc["parameters"], "cases": {name: {}}, "iso14242": cc["iso14242"]})
     return cfg.case(name)
