@@ -201,7 +201,7 @@ def yamls(config_data):
 
 
 def series(record, t, *, events=((0.0, 1),), f_n=1000.0, p_max=None, alpha=math.pi / 2, f_y=1000.0, moment=0.0,
-           dif=0.0, delta_dot=0.01, name="case", bins=None):
+           dif=0.0, delta_dot=0.01, name="case", bins=None, vx=0.0, vy=0.0):
     """A dataset shaped like hipdyn.io.case_dataset's: every series broadcast to ``t``,
     ``in_contact`` from the event log, F_n and P_max zero in free flight (P_max = 5e4 F_n
     unless given), and the alpha sub-interval statistics when ``bins`` (edges, deg) is given."""
@@ -222,8 +222,8 @@ def series(record, t, *, events=((0.0, 1),), f_n=1000.0, p_max=None, alpha=math.
     p = (5e4 * f if p_max is None else full(p_max)) * ic
     a = full(alpha)
     data = {"f_n": f, "p_max_dyn": p, "alpha": a, "f_y": full(f_y), "moment": full(moment), "theta_ddot": full(0.0),
-            "dif": full(dif), "in_contact": ic, "x": 5e-5 * np.cos(a), "y": 5e-5 * np.sin(a), "vx": full(0.0),
-            "vy": full(0.0)}
+            "dif": full(dif), "in_contact": ic, "x": 5e-5 * np.cos(a), "y": 5e-5 * np.sin(a), "vx": full(vx),
+            "vy": full(vy)}
     ev = {"event_time": ("event", np.array([e[0] for e in events], float)),
           "event_kind": ("event", np.array([e[1] for e in events], np.int8)),
           "event_delta_dot": ("event", np.full(len(events), delta_dot))}
@@ -253,10 +253,11 @@ def oscillating(record, t, rel, mean=50e6, **kw):
 
 
 def bouncing(record, rebounds: int, *, rise_s=2e-5, peak=2000.0, contact_s=1e-4, flight_s=9e-4, sit_after=True,
-             t=START, first_s=0.0, name="case"):
+             t=START, first_s=0.0, name="case", **kw):
     """``rebounds`` contacts of ``contact_s`` (F_n: a triangle peaking ``rise_s`` after the
     impact), flights of ``flight_s``, then (``sit_after``) a contact to the end at 1000 N,
-    reached ``rise_s`` after its impact."""
+    reached ``rise_s`` after its impact; the first impact at ``first_s`` (in contact from the
+    first sample when 0).  ``kw`` goes to :func:`series`."""
     events, f = [], np.zeros(t.size)
     t0 = first_s
     for _ in range(rebounds):
@@ -269,15 +270,30 @@ def bouncing(record, rebounds: int, *, rise_s=2e-5, peak=2000.0, contact_s=1e-4,
         events.append((t0, 1))
         m = t >= t0
         f[m] = np.minimum((t[m] - t0) / rise_s, 1.0) * 1000.0
-    return series(record, t, events=events, f_n=f, name=name)
+    return series(record, t, events=events, f_n=f, name=name, **kw)
 
 
 def test_claim_result_and_verdict_rules():
     assert claims.graded(5, 5, 2) == claims.SUPPORTED and claims.graded(2, 5, 2) == claims.PARTLY
     assert claims.graded(1.9, 5, 2) == claims.CONTRADICTED
-    assert claims.all_some_none([True, True]) == claims.SUPPORTED
-    assert claims.all_some_none([True, False]) == claims.PARTLY
-    assert claims.all_some_none([False, False]) == claims.CONTRADICTED
+    held, failed, untested = claims.part(True), claims.part(False), claims.part(None, "nothing to compare")
+    assert (held["status"], failed["status"], untested["status"]) == (claims.HELD, claims.FAILED,
+                                                                      claims.NOT_EVALUABLE)
+    assert claims.combine({"x": held, "y": held}) == claims.SUPPORTED
+    assert claims.combine({"x": held, "y": failed}) == claims.PARTLY
+    assert claims.combine({"x": failed, "y": failed}) == claims.CONTRADICTED
+    # a part the data cannot test does not count as held
+    assert claims.combine({"x": held, "y": untested}) == claims.PARTLY
+    assert claims.combine({"x": failed, "y": untested}) == claims.CONTRADICTED
+    assert claims.combine({"x": untested}) == claims.NOT_EVALUATED
+    # a part about every case: one failing case fails it, one untestable case leaves it untested
+    assert claims.across_cases({"a": held, "b": failed, "c": untested})["status"] == claims.FAILED
+    assert claims.across_cases({"a": held, "b": untested})["status"] == claims.NOT_EVALUABLE
+    assert claims.across_cases({"a": held, "b": held})["status"] == claims.HELD
+    # a principal part sets the verdict; a side part that does not hold lowers "supported" only
+    assert claims.with_principal(claims.SUPPORTED, {"s": held}) == claims.SUPPORTED
+    assert claims.with_principal(claims.SUPPORTED, {"s": untested}) == claims.PARTLY
+    assert claims.with_principal(claims.CONTRADICTED, {"s": held}) == claims.CONTRADICTED
     assert len({claims.SUPPORTED, claims.PARTLY, claims.CONTRADICTED, claims.NOT_EVALUATED}) == 4
     assert list(claims.STATEMENTS) == [f"C{i}" for i in range(1, 13)] == list(claims.CRITERIA)
 
@@ -299,33 +315,32 @@ def test_c1_cycle_means(yamls):
 
 def test_c2_bounces_before_sitting(yamls):
     y = yamls["high"]
-    two, none = bouncing(y, 2), bouncing(y, 0)
-    r = claims.claim_c2({"a": two, "c": bouncing(y, 3)})
+    two, three = bouncing(y, 2, first_s=1e-3), bouncing(y, 3, first_s=1e-3)
+    r = claims.claim_c2({"a": two, "c": three})
     assert r.verdict == claims.SUPPORTED and r.value == 2
-    assert r.details["zero_in_free_flight"] and r.details["sharp_rise"]
-    assert r.details["rows"][0]["seat_time_s"] == pytest.approx(2e-3)
-    assert claims.claim_c2({"a": two, "c": none}).verdict == claims.PARTLY
+    assert set(r.details["part_status"].values()) == {claims.HELD}
+    assert r.details["rows"][0]["seat_time_s"] == pytest.approx(3e-3)
+    # a case without rebounds fails "several times" for the whole figure: contradicted
+    none = bouncing(y, 0, first_s=1e-3)
+    assert claims.claim_c2({"a": two, "c": none}).verdict == claims.CONTRADICTED
+    assert claims.claim_c2({"a": two, "b": none, "c": none, "d": none}).verdict == claims.CONTRADICTED
     assert claims.claim_c2({"a": none, "c": none}).verdict == claims.CONTRADICTED
-    # a stress in free flight, or a slow rise, leaves the bounces partly supported
-    stress = two.copy(deep=True)
-    stress["p_max_dyn"][stress["in_contact"].values == 0] = 1.0
-    assert claims.claim_c2({"a": stress}).verdict == claims.PARTLY
-    assert claims.claim_c2({"a": bouncing(y, 2, rise_s=3e-3)}).verdict == claims.PARTLY
-    # a ball that never sits for 10 ms
-    assert claims.claim_c2({"a": bouncing(y, 3, sit_after=False)}).verdict == claims.NOT_EVALUATED
+    # a ball that never sits for 10 ms: the bounces before sitting are not evaluable
+    r = claims.claim_c2({"a": bouncing(y, 3, sit_after=False, first_s=1e-3)})
+    assert r.verdict == claims.NOT_EVALUATED and "does not sit" in r.details["reason"]
 
 
 def test_c3_faster_impact(yamls):
     y = yamls["high"]
-    soft = bouncing(y, 0, rise_s=1e-3)                 # sits at once, slow rise
-    fast = bouncing(y, 3, rise_s=2e-5)                 # sharp rises, 100 us contacts, sits at 3 ms
-    r = claims.claim_c3(soft, fast)
-    assert r.verdict == claims.SUPPORTED and r.details["faster"] and r.details["shorter"] and r.details["later"]
-    assert claims.claim_c3(fast, soft).verdict == claims.CONTRADICTED
-    weak = bouncing(y, 3, rise_s=2e-5, peak=1.0)        # bounces and sits later, but the rise is slow
-    part = claims.claim_c3(soft, weak)
-    assert part.verdict == claims.PARTLY and not part.details["faster"]
-    assert claims.claim_c3(soft, None).verdict == claims.NOT_EVALUATED
+    a = bouncing(y, 1, rise_s=5e-5, contact_s=2e-4)            # one 200 us rebound, slower rise, sits at 1.1 ms
+    c = bouncing(y, 3, rise_s=2e-5, first_s=2e-3)             # sharper, 100 us rebounds, sits 3 ms after impact
+    r = claims.claim_c3(a, c)
+    assert r.verdict == claims.SUPPORTED and set(r.details["part_status"].values()) == {claims.HELD}
+    assert claims.claim_c3(c, a).verdict == claims.CONTRADICTED
+    weak = bouncing(y, 3, rise_s=2e-5, peak=1.0, first_s=2e-3)  # bounces and sits later, but the rise is slow
+    part = claims.claim_c3(a, weak)
+    assert part.verdict == claims.PARTLY and part.details["part_status"]["faster rise"] == claims.FAILED
+    assert claims.claim_c3(a, None).verdict == claims.NOT_EVALUATED
 
 
 def test_c4_oscillation_around_the_mean(yamls):
@@ -386,7 +401,7 @@ def test_c8_arcs_of_the_trajectories(yamls):
         return series(y, CYCLE, alpha=np.radians(np.linspace(lo, hi, CYCLE.size)))
 
     r = claims.claim_c8(arc(30, 150), arc(85, 95))
-    assert r.verdict == claims.SUPPORTED and r.value == pytest.approx(12.0)
+    assert r.verdict == claims.SUPPORTED and r.value == pytest.approx(12.0, rel=0.01)
     one_side = claims.claim_c8(arc(30, 150), arc(80, 89))
     assert one_side.verdict == claims.PARTLY and not one_side.details["both_sides"]
     assert claims.claim_c8(arc(85, 95), arc(80, 89)).verdict == claims.CONTRADICTED
@@ -395,38 +410,43 @@ def test_c8_arcs_of_the_trajectories(yamls):
 
 def test_c9_oscillates_more(yamls):
     y = yamls["high"]
-    d, a, f11 = oscillating(y, SHORT, 0.03), oscillating(y, SHORT, 0.01), oscillating(y, SHORT, 0.01)
+    kw = {"vx": 0.02}  # case d's tangential impact velocity; a's and Fig. 11's stay 0
+
+    d, a, f11 = oscillating(y, SHORT, 0.03, **kw), oscillating(y, SHORT, 0.01), oscillating(y, SHORT, 0.01)
     r = claims.claim_c9(d, a, f11)
     assert r.verdict == claims.SUPPORTED and r.value == pytest.approx(3.0, rel=0.02)
     assert r.details["cause_ratio"] == pytest.approx(3.0, rel=0.02)
-    # the article's pair differs, the same-cup pair does not: the cause is not borne out
-    part = claims.claim_c9(d, oscillating(y, SHORT, 0.03), f11)
-    assert part.verdict == claims.PARTLY and part.details["grades"] == [claims.SUPPORTED, claims.CONTRADICTED]
-    assert claims.claim_c9(a, a, f11).verdict == claims.CONTRADICTED
-    alone = claims.claim_c9(d, a)  # no Fig. 11 case: the cause alone
+    assert r.details["observation_ratio"] == pytest.approx(3.0, rel=0.02)
+    # Fig. 10 / Fig. 11 differs, the same-cup pair d / a does not: the verdict follows d / a
+    same = claims.claim_c9(d, oscillating(y, SHORT, 0.03), f11)
+    assert same.verdict == claims.CONTRADICTED and same.details["observation_ratio"] > 2
+    assert claims.claim_c9(oscillating(y, SHORT, 0.013, **kw), a, f11).verdict == claims.PARTLY
+    alone = claims.claim_c9(d, a)  # no Fig. 11 case: the same verdict
     assert alone.verdict == claims.SUPPORTED and "observation_ratio" not in alone.details
+
+
+def _c10_case(record, stays, edges=(80.0, 85.0, 90.0, 95.0, 100.0)):
+    """A Fig. 11 case over one cycle with alpha and P_max held in turn: (deg, share of the
+    cycle, P_max MPa) per stay, and the sub-interval statistics over ``edges``."""
+    bounds = np.cumsum([0.0] + [s for _, s, _ in stays])
+    alpha = np.zeros(CYCLE.size)
+    p = np.zeros(CYCLE.size)
+    for (deg, _, mpa), lo, hi in zip(stays, bounds[:-1], bounds[1:]):
+        m = (CYCLE >= lo) & (CYCLE <= hi + 1e-9)
+        alpha[m], p[m] = np.radians(deg), mpa * 1e6
+    return series(record, CYCLE, alpha=alpha, p_max=p, bins=list(edges))
 
 
 def test_c10_share_at_90_deg_and_pressure_above(yamls):
     y = yamls["high"]
-    edges = [80.0, 85.0, 90.0, 95.0, 100.0]
-
-    def case(stays):
-        """alpha and P_max held in turn: (deg, share of the cycle, P_max MPa)."""
-        bounds = np.cumsum([0.0] + [s for _, s, _ in stays])
-        alpha = np.zeros(CYCLE.size)
-        p = np.zeros(CYCLE.size)
-        for (deg, _, mpa), lo, hi in zip(stays, bounds[:-1], bounds[1:]):
-            m = (CYCLE >= lo) & (CYCLE <= hi + 1e-9)
-            alpha[m], p[m] = np.radians(deg), mpa * 1e6
-        return series(y, CYCLE, alpha=alpha, p_max=p, bins=edges)
-
-    r = claims.claim_c10(case([(82, 0.45, 50), (92, 0.05, 80), (97, 0.5, 80)]))
-    assert r.verdict == claims.SUPPORTED and r.value == pytest.approx(5.0, abs=0.1)
-    assert r.details["bin_deg"] == (90.0, 95.0)
-    part = claims.claim_c10(case([(82, 0.45, 50), (92, 0.5, 80), (97, 0.05, 80)]))
-    assert part.verdict == claims.PARTLY and part.details["greater"] and not part.details["small"]
-    assert claims.claim_c10(case([(82, 0.45, 50), (88, 0.5, 50), (97, 0.05, 40)])).verdict == claims.CONTRADICTED
+    r = claims.claim_c10(_c10_case(y, [(82, 0.45, 50), (87, 0.01, 50), (92, 0.01, 80), (97, 0.53, 80)]))
+    assert r.verdict == claims.SUPPORTED and r.value == pytest.approx(1.0, abs=0.05)
+    assert r.details["shares_pct"] == [pytest.approx(1.0, abs=0.05)] * 2 and r.details["band_pct"] == (0.5, 2.0)
+    # 5 % is a small share but not "about 1 %"
+    part = claims.claim_c10(_c10_case(y, [(82, 0.45, 50), (87, 0.01, 50), (92, 0.05, 80), (97, 0.49, 80)]))
+    assert part.verdict == claims.PARTLY and part.details["greater"] and not part.details["about"]
+    assert claims.claim_c10(_c10_case(y, [(82, 0.45, 50), (88, 0.5, 50), (97, 0.05, 40)])).verdict \
+        == claims.CONTRADICTED
     assert claims.claim_c10(series(y, CYCLE)).verdict == claims.NOT_EVALUATED  # no sub-interval statistics
 
 

@@ -11,7 +11,12 @@ the claim, e.g. spans shorter than the cycle).  :func:`evaluate_claims` runs all
 ``docs/claims.md`` states every claim, its number, its thresholds and why.
 
 The thresholds are module constants read from the article's words (what "several",
-"small", "about constant" mean), each with a comment; none is fitted to a result.
+"about 1 %", "about constant" mean), each with a comment; docs/claims.md says which of them
+were set with our results in view.  A claim with several parts judges each part as
+:data:`HELD`, :data:`FAILED` or :data:`NOT_EVALUABLE` (the datasets cannot test it), a part
+about every case of a figure over all its cases (:func:`across_cases`), and combines them
+with :func:`combine` or, when one part is the claim's substance, :func:`with_principal`; a
+part that is not evaluable never counts as held.
 
 The helpers of the per-case tables stay: :func:`initial_condition_table` (cycle means and
 their spread), :func:`impact_summary` / :func:`impact_comparison` (impacts, contacts, force
@@ -380,6 +385,10 @@ C7_SUPPORTED_RATIO = 5.0
 C7_PARTLY_RATIO = 2.0
 #: C8 "a wide arc" against "a narrower arc": the arc of Fig. 10 at least twice that of Fig. 11
 C8_ARC_RATIO = 2.0
+#: C8 is about the motion through the cycle, not the landing: both arcs are measured from
+#: 10 ms on (1 % of the cycle, as :data:`SEAT_HOLD_S`; the fall and the bounces of C2 take a
+#: few ms), and the first 10 ms are reported beside them
+C8_TRANSIENT_S = 0.01
 #: C8 "on both sides of 90 deg": at least 2 deg on each side (1.7 um of arc on the 50 um
 #: clearance circle, a visible excursion on Fig. 11a)
 C8_SIDE_DEG = 2.0
@@ -387,8 +396,12 @@ C8_SIDE_DEG = 2.0
 #: the other case; 1.1-1.5 is partly; below 1.1 the two are alike
 C9_SUPPORTED_RATIO = 1.5
 C9_PARTLY_RATIO = 1.1
-#: C10 "only a small share of the cycle": at most 10 % of the span in the sub-interval of 90 deg
-C10_SMALL_SHARE_PCT = 10.0
+#: C10 "only about 1 % of walking cycle": "about" read as within a factor of 2 of the
+#: article's 1 %, i.e. a share of the cycle in contact in the sub-interval of 90 deg from
+#: 0.5 % to 2 % (a number stated as "about 1 %" would be stated as "about 2 %" or "half a
+#: per cent" beyond that band)
+C10_SHARE_PCT = 1.0
+C10_SHARE_FACTOR = 2.0
 #: C11 "1000x less friction gives about 1000x less moment": the ratio of the cycle-mean |M|
 #: within a factor 1.5 of the friction ratio (|log(ratio_M / ratio_mu)| <= log 1.5)
 C11_SCALE_FACTOR = 1.5
@@ -438,35 +451,42 @@ CRITERIA = {
     "C1": (f"spread (max - min) / mean across the Fig. 8 cases of the cycle-mean P_max and of the cycle-mean |M|: "
            f"supported if both < {100 * C1_SUPPORTED_SPREAD:g} %, partly if both < {100 * C1_PARTLY_SPREAD:g} %, "
            "else contradicted"),
-    "C2": (f"rebounds before the ball sits (in contact for >= {1e3 * SEAT_HOLD_S:g} ms): supported if every Fig. 8 "
-           f"case has >= {C2_MIN_REBOUNDS}, contradicted if none rebounds, else partly; supported only if also "
-           f"P_max = 0 at every free-flight sample and P_max reaches its first maximum within "
-           f"{1e3 * SHARP_RISE_S:g} ms of every impact up to sitting"),
-    "C3": ("case c against case a: higher first force rise rate, shorter contacts before sitting (median; the first "
-           "contact if none ends), later sitting: supported if all three, contradicted if none, else partly"),
+    "C2": (f"every Fig. 8 case: (principal) >= {C2_MIN_REBOUNDS} rebounds before the ball sits (in contact for >= "
+           f"{1e3 * SEAT_HOLD_S:g} ms); starts in free flight with P_max = 0 at every free-flight sample while "
+           f"f_y is not 0; P_max reaches its first maximum within {1e3 * SHARP_RISE_S:g} ms of every impact up to "
+           "sitting. A part fails if it fails in one case. Contradicted if the bounces fail, supported if all "
+           "three parts hold, else partly; a part the data cannot test is not evaluable and never counts as held"),
+    "C3": ("case c against case a: higher first force rise rate; shorter rebound contacts (median; not evaluable "
+           "unless both cases rebound); longer time from the first impact to sitting: supported if all three "
+           "hold, contradicted if none, else partly (a not evaluable part does not hold)"),
     "C4": (f"relative amplitude of the P_max oscillation (detrended over {1e3 * OSC_WINDOW_S:g} ms, in contact after "
            f"sitting), smallest over the Fig. 8 cases: supported >= {100 * C4_SUPPORTED_REL:g} %, partly >= "
            f"{100 * C4_PARTLY_REL:g} %, else contradicted"),
     "C5": (f"case d, relative P_max oscillation amplitude in contact after sitting: supported >= {C5_SUPPORTED_REL:g}, "
-           f"partly >= {C5_PARTLY_REL:g}, else contradicted; a supported amplitude is only partly if the vibration "
-           f"does not grow (relative amplitude, last / first third of the stance after sitting, > {C5_GROWTH_RATIO:g})"),
+           f"partly >= {C5_PARTLY_REL:g}, else contradicted; a supported amplitude is only partly unless the vibration "
+           f"grows (relative amplitude, last / first third of the stance after sitting, > {C5_GROWTH_RATIO:g}; not "
+           "evaluable if a third has no measurable oscillation)"),
     "C6": (f"Fig. 8 cases, after sitting: supported if no separation and 100 % contact in the swing phase "
            f"(t >= {SWING_START_S:g} s) in every case; partly if in contact >= {100 * C6_PARTLY_SHARE:g} % of both "
            "spans in every case; else contradicted"),
     "C7": (f"Fig. 10 case, std of dif in contact, stance (after sitting, t < {SWING_START_S:g} s) / swing: supported "
            f">= {C7_SUPPORTED_RATIO:g}, partly >= {C7_PARTLY_RATIO:g}, else contradicted"),
-    "C8": (f"alpha range in contact: supported if Fig. 10's >= {C8_ARC_RATIO:g} x Fig. 11's AND Fig. 11's reaches "
-           f">= {C8_SIDE_DEG:g} deg on both sides of 90 deg; partly if one of the two; else contradicted"),
-    "C9": (f"relative P_max oscillation amplitude (in contact after sitting), ratio of the observed pair Fig. 10 / "
-           f"Fig. 11 and of the cause pair d / a (same cup): each holds at >= {C9_SUPPORTED_RATIO:g}, partly at >= "
-           f"{C9_PARTLY_RATIO:g}; supported if both hold, contradicted if neither holds even partly, else partly"),
-    "C10": (f"Fig. 11 case: share of the span in contact in the alpha sub-interval containing 90 deg <= "
-            f"{C10_SMALL_SHARE_PCT:g} %, and mean P_max in contact for alpha > 90 deg greater than for alpha <= 90 "
-            "deg: supported if both, partly if one, contradicted if none"),
+    "C8": (f"alpha range in contact from {1e3 * C8_TRANSIENT_S:g} ms on (the first {1e3 * C8_TRANSIENT_S:g} ms "
+           f"reported apart): supported if Fig. 10's >= {C8_ARC_RATIO:g} x Fig. 11's AND Fig. 11's reaches >= "
+           f"{C8_SIDE_DEG:g} deg on both sides of 90 deg; partly if one of the two; else contradicted"),
+    "C9": (f"relative P_max oscillation amplitude (in contact after sitting), case d / case a (same cup, only the "
+           f"initial condition differs): supported >= {C9_SUPPORTED_RATIO:g}, partly >= {C9_PARTLY_RATIO:g}, else "
+           "contradicted; supported only if also d's tangential impact velocity is larger than a's. Fig. 10 / "
+           "Fig. 11 (cup radius differs too) reported, not counted"),
+    "C10": (f"Fig. 11 case: share of the span in contact in every alpha sub-interval containing 90 deg within "
+            f"{C10_SHARE_PCT / C10_SHARE_FACTOR:g}-{C10_SHARE_PCT * C10_SHARE_FACTOR:g} % (\"about "
+            f"{C10_SHARE_PCT:g} %\"), and mean P_max in contact for alpha > 90 deg greater than for alpha <= 90 deg "
+            "(not evaluable without samples on both sides): supported if both hold, contradicted if none, else partly"),
     "C11": (f"high vs low friction: (a) cycle-mean |M| ratio within a factor {C11_SCALE_FACTOR:g} of the friction "
             f"ratio; (b) correlation of |M| ({1e3 * OSC_WINDOW_S:g} ms moving average) with f_y in contact after "
             f"sitting >= {C11_MIN_CORRELATION:g} (high friction); (c) cycle-mean P_max changes by < "
-            f"{100 * C11_MAX_P_CHANGE:g} %: supported if all three, contradicted if none, else partly"),
+            f"{100 * C11_MAX_P_CHANGE:g} %: supported if all three hold, contradicted if none, else partly ((b) not "
+            "evaluable when the correlation is undefined, and then not held)"),
     "C12": ("high vs low friction: supported if the low-friction case has more impacts before sitting AND sits "
             "later; partly if one of the two; contradicted if neither"),
 }
@@ -510,6 +530,10 @@ class ClaimResult:
 
 
 def _result(cid: str, value, value_text: str, verdict_: str, **details) -> ClaimResult:
+    if verdict_ == NOT_EVALUATED:  # every part untestable: the reasons are the parts'
+        parts = details.get("parts", {})
+        reason = "; ".join(f"{k}: {p['reason']}" for k, p in parts.items()) or "nothing to test"
+        return _not_evaluated(cid, reason, **details)
     return ClaimResult(cid, STATEMENTS[cid][1], float(value), value_text, CRITERIA[cid], verdict_, details)
 
 
@@ -526,12 +550,65 @@ def graded(value: float, supported_at: float, partly_at: float) -> str:
     return PARTLY if value >= partly_at else CONTRADICTED
 
 
-def all_some_none(flags) -> str:
-    """:data:`SUPPORTED` if every flag holds, :data:`CONTRADICTED` if none, else :data:`PARTLY`."""
-    flags = [bool(f) for f in flags]
-    if all(flags):
+# ---- parts of a claim ---------------------------------------------------------------
+#: the status of one part of a claim: it holds, it fails, or the datasets cannot test it
+#: (nothing to compare, no sample to measure); a part that is not evaluable never counts as held
+HELD, FAILED, NOT_EVALUABLE = "held", "failed", "not evaluable"
+
+
+def part(ok: bool | None, reason: str = "") -> dict:
+    """One part of a claim: :data:`HELD` if ``ok``, :data:`FAILED` if not, :data:`NOT_EVALUABLE`
+    (with ``reason``) if ``ok`` is None."""
+    if ok is None:
+        return {"status": NOT_EVALUABLE, "reason": reason}
+    return {"status": HELD if ok else FAILED, "reason": ""}
+
+
+def across_cases(per_case: dict) -> dict:
+    """A part about every case a sentence covers, from that part in each case (name -> part):
+    :data:`FAILED` if it fails in any case, else :data:`NOT_EVALUABLE` if some case cannot test
+    it, else :data:`HELD`.  The failing (or untestable) cases are named in the reason."""
+    failed = [n for n, p in per_case.items() if p["status"] == FAILED]
+    if failed:
+        return {"status": FAILED, "reason": "fails in " + ", ".join(failed), "cases": per_case}
+    untested = [f"{n} ({p['reason']})" for n, p in per_case.items() if p["status"] == NOT_EVALUABLE]
+    if untested or not per_case:
+        return {"status": NOT_EVALUABLE, "reason": "not testable in " + ", ".join(untested) if untested
+                else "no case", "cases": per_case}
+    return {"status": HELD, "reason": "", "cases": per_case}
+
+
+def combine(parts: dict) -> str:
+    """The combination rule of a claim made of parts (name -> :func:`part`): :data:`NOT_EVALUATED`
+    if no part is evaluable, :data:`SUPPORTED` if every part holds, :data:`CONTRADICTED` if none
+    holds, else :data:`PARTLY` (so a part that is not evaluable keeps the claim from being
+    supported)."""
+    st = [p["status"] for p in parts.values()]
+    if all(x == NOT_EVALUABLE for x in st):
+        return NOT_EVALUATED
+    if all(x == HELD for x in st):
         return SUPPORTED
-    return PARTLY if any(flags) else CONTRADICTED
+    return PARTLY if HELD in st else CONTRADICTED
+
+
+def with_principal(principal: str, side_parts: dict) -> str:
+    """The rule of a claim with one principal part (its substance, graded or held/failed) and
+    side parts: the principal's verdict (:data:`SUPPORTED`, :data:`PARTLY`, :data:`CONTRADICTED`
+    or :data:`NOT_EVALUATED`), except that a supported principal becomes :data:`PARTLY` unless
+    every side part holds."""
+    if principal == SUPPORTED and any(p["status"] != HELD for p in side_parts.values()):
+        return PARTLY
+    return principal
+
+
+def _parts_text(parts: dict) -> str:
+    """'; not evaluable: <part> (<reason>)' for the parts the datasets cannot test, else ''."""
+    ne = [f"{k} ({p['reason']})" for k, p in parts.items() if p["status"] == NOT_EVALUABLE]
+    return "; not evaluable: " + "; ".join(ne) if ne else ""
+
+
+def _statuses(parts: dict) -> dict:
+    return {k: p["status"] for k, p in parts.items()}
 
 
 # ---- helpers on one case ------------------------------------------------------------
@@ -606,8 +683,8 @@ def contact_rises(ds: xr.Dataset, until_s: float | None = None) -> list[float]:
 def start_summary(ds: xr.Dataset, hold_s: float = SEAT_HOLD_S) -> dict:
     """The start of a case: impacts, rebounds and contact durations up to the time the
     ball sits (:func:`seat_time`), the first force rise (:func:`first_force_rise`), the rise
-    time at every impact up to sitting (:func:`contact_rises`), and whether P_max is exactly 0
-    at every free-flight sample."""
+    time at every impact up to sitting (:func:`contact_rises`), whether the first sample is in
+    free flight, and the largest |P_max| and |f_y| over the free-flight samples (NaN without any)."""
     ts = seat_time(ds, hold_s)
     kinds = ds["event_kind"].values
     times = ds["event_time"].values
@@ -635,8 +712,10 @@ def start_summary(ds: xr.Dataset, hold_s: float = SEAT_HOLD_S) -> dict:
         "first_impact_velocity_m_per_s": float(first_v[0]) if first_v.size else math.nan,
         **first_force_rise(ds),
         "max_rise_time_s": max(rises) if rises else math.nan,
+        "starts_in_free_flight": bool(free.size and free[0]),
         "free_flight_samples": int(free.sum()),
-        "max_free_flight_p_max_Pa": float(np.max(np.abs(p[free]))) if free.any() else 0.0,
+        "max_free_flight_p_max_Pa": float(np.max(np.abs(p[free]))) if free.any() else math.nan,
+        "max_free_flight_load_N": float(np.max(np.abs(ds["f_y"].values[free]))) if free.any() else math.nan,
     }
 
 
@@ -651,6 +730,11 @@ def oscillation_after_seat(ds: xr.Dataset, t_to: float | None = None, t_from: fl
     start = ts if t_from is None else max(ts, t_from)
     o = oscillation(ds, var, window_s=OSC_WINDOW_S, t_from=start, t_to=t_to, factor=factor, frequency=frequency)
     return {"seat_time_s": ts, **o}
+
+
+def _nan_low(v: float) -> float:
+    """Sort key that puts NaN below every number."""
+    return -math.inf if math.isnan(v) else v
 
 
 def _fmt(v, digits: int = 3) -> str:
@@ -705,41 +789,62 @@ def claim_c1(fig8: dict) -> ClaimResult:
 
 
 # ---- C2 ---------------------------------------------------------------------------------
-def claim_c2(fig8: dict) -> ClaimResult:
-    """C2: the ball bounces several times before it sits; P_max is 0 in free flight and
-    rises sharply at each impact.
+def _c2_parts(r: dict) -> dict:
+    """The three parts of C2 in one case (a :func:`start_summary` row)."""
+    if math.isfinite(r["seat_time_s"]):
+        several = part(r["rebounds_before_seat"] >= C2_MIN_REBOUNDS)
+    else:
+        several = part(None, "does not sit on the cup within its span")
+    if not r["starts_in_free_flight"]:
+        free = part(False)
+    elif not r["max_free_flight_load_N"] > 0:
+        free = part(None, "no load acts in free flight")
+    else:
+        free = part(r["max_free_flight_p_max_Pa"] == 0.0)
+    if math.isfinite(r["max_rise_time_s"]):
+        sharp = part(r["max_rise_time_s"] <= SHARP_RISE_S)
+    else:
+        sharp = part(None, "no impact")
+    return {"bounces several times": several, "starts in free flight, stress 0 there under load": free,
+            "sharp rise at each impact": sharp}
 
-    Number: the fewest rebounds before sitting (:func:`seat_time`) over the Fig. 8 cases.
-    Supported if every case has at least :data:`C2_MIN_REBOUNDS` (2) rebounds, P_max is
-    exactly 0 at every free-flight sample and rises to its first maximum within
-    :data:`SHARP_RISE_S` (1 ms) of every impact up to sitting; contradicted if no case
-    rebounds at all; else partly.  Every case must sit within its span.
+
+def claim_c2(fig8: dict) -> ClaimResult:
+    """C2: the ball starts in free flight and bounces several times before it sits; P_max is 0
+    in free flight and rises sharply at each impact.
+
+    Parts, each about every Fig. 8 case (:func:`across_cases`: a part fails if it fails in one
+    case): (principal) at least :data:`C2_MIN_REBOUNDS` (2) rebounds before sitting
+    (:func:`seat_time`; not evaluable in a case that does not sit); the first sample is in
+    free flight, and P_max is exactly 0 at every free-flight sample while the load f_y is not
+    (not evaluable without a load in free flight); P_max rises to its first maximum within
+    :data:`SHARP_RISE_S` (1 ms) of every impact up to sitting.  Verdict
+    (:func:`with_principal`): contradicted if the bounces fail, supported if all three parts
+    hold, partly if the bounces hold and a side part does not.  Number: the fewest rebounds
+    before sitting over the cases that sit.
     """
     if not fig8:
         return _not_evaluated("C2", "no Fig. 8 case")
-    rows = []
-    for name, ds in fig8.items():
-        r = start_summary(ds) | {"case": name}
-        if not math.isfinite(r["seat_time_s"]):
-            return _not_evaluated("C2", f"case {name} does not sit on the cup (no contact of "
-                                        f">= {1e3 * SEAT_HOLD_S:g} ms) within its {_span_s(ds):.4g} s span")
-        rows.append(r)
-    reb = [r["rebounds_before_seat"] for r in rows]
-    several = [n >= C2_MIN_REBOUNDS for n in reb]
+    rows = [start_summary(ds) | {"case": name} for name, ds in fig8.items()]
+    per = {r["case"]: _c2_parts(r) for r in rows}
+    parts = {k: across_cases({n: p[k] for n, p in per.items()}) for k in next(iter(per.values()))}
+    several = parts["bounces several times"]
+    principal = {HELD: SUPPORTED, FAILED: CONTRADICTED}.get(several["status"], NOT_EVALUATED)
+    v = with_principal(principal, {k: p for k, p in parts.items() if k != "bounces several times"})
+    if v == NOT_EVALUATED:
+        return _not_evaluated("C2", several["reason"], rows=rows, parts=parts)
+    reb = [r["rebounds_before_seat"] for r in rows if math.isfinite(r["seat_time_s"])]
     zero = all(r["max_free_flight_p_max_Pa"] == 0.0 for r in rows)
-    sharp = all(r["max_rise_time_s"] <= SHARP_RISE_S for r in rows)
-    if all(several):
-        v = SUPPORTED if zero and sharp else PARTLY
-    elif any(n > 0 for n in reb):
-        v = PARTLY
-    else:
-        v = CONTRADICTED
     text = ("rebounds before sitting " + ", ".join(f"{r['case']} {r['rebounds_before_seat']}" for r in rows)
             + "; sits at " + ", ".join(_ms(r["seat_time_s"]) for r in rows)
+            + "; starts in free flight " + ", ".join(f"{r['case']} {'yes' if r['starts_in_free_flight'] else 'no'}"
+                                                     for r in rows)
             + f"; P_max in free flight {'0 exactly' if zero else 'not 0'}"
             + "; first rise rate " + ", ".join(f"{_fmt(1e-6 * r['rise_rate_N_per_s'])}" for r in rows) + " N/us"
-            + f"; slowest rise {max(1e6 * r['max_rise_time_s'] for r in rows):.0f} us")
-    return _result("C2", min(reb), text, v, rows=rows, several=several, zero_in_free_flight=zero, sharp_rise=sharp)
+            + f"; slowest rise {_fmt(max((1e6 * r['max_rise_time_s'] for r in rows), key=_nan_low))} us"
+            + _parts_text(parts))
+    return _result("C2", min(reb), text, v, rows=rows, parts=parts, part_status=_statuses(parts),
+                   several=[r["rebounds_before_seat"] >= C2_MIN_REBOUNDS for r in rows])
 
 
 # ---- C3 ---------------------------------------------------------------------------------
@@ -747,29 +852,53 @@ def claim_c3(case_a: xr.Dataset | None, case_c: xr.Dataset | None) -> ClaimResul
     """C3: the faster impact of case c (against case a) gives a faster force rise, shorter
     contacts and a later settling (Fig. 8c).
 
-    Number: the ratio of the first force rise rates, c / a.  Three checks: rise rate c > a;
-    typical contact before sitting (median of the contacts that end before sitting, the first
-    contact if none does) c < a; seat time (:func:`seat_time`) c > a.  Supported if all
-    three hold, contradicted if none, else partly.
+    Number: the ratio of the first force rise rates, c / a.  Three parts, combined with
+    :func:`combine`:
+
+    * faster rise: first force rise rate (:func:`first_force_rise`) c > a; not evaluable
+      without an impact in both;
+    * shorter contacts: median duration of the rebound contacts (contacts that end before
+      sitting) c < a; not evaluable unless both cases have a rebound contact, since the
+      contact the ball sits with is not one of the contacts the sentence compares;
+    * later settling: the time from the first impact to sitting (:func:`seat_time`) c > a;
+      measured from the first impact because case c starts further from the cup, so that its
+      first impact, and with it an absolute seat time, is later whether or not it bounces;
+      not evaluable if a case does not sit.  The absolute seat times are reported too.
     """
     why = _missing(fig8_case_a=case_a, fig8_case_c=case_c)
     if why:
         return _not_evaluated("C3", why)
     a, c = start_summary(case_a), start_summary(case_c)
-    for r in (a, c):
-        if not math.isfinite(r["seat_time_s"]) or not math.isfinite(r["rise_rate_N_per_s"]):
-            return _not_evaluated("C3", f"case {r['case']} does not sit on the cup within its span")
-    faster = c["rise_rate_N_per_s"] > a["rise_rate_N_per_s"]
-    shorter = c["typical_contact_s"] < a["typical_contact_s"]
-    later = c["seat_time_s"] > a["seat_time_s"]
-    ratio = c["rise_rate_N_per_s"] / a["rise_rate_N_per_s"]
+    names = {"a": a["case"] or "a", "c": c["case"] or "c"}
+    if math.isfinite(c["rise_rate_N_per_s"]) and math.isfinite(a["rise_rate_N_per_s"]):
+        faster = part(c["rise_rate_N_per_s"] > a["rise_rate_N_per_s"])
+        ratio = c["rise_rate_N_per_s"] / a["rise_rate_N_per_s"]
+    else:
+        faster = part(None, "a case has no impact")
+        ratio = math.nan
+    no_rebound = [k for k, r in (("a", a), ("c", c)) if not r["rebound_contacts_s"]]
+    med = {k: float(np.median(r["rebound_contacts_s"])) if r["rebound_contacts_s"] else math.nan
+           for k, r in (("a", a), ("c", c))}
+    if no_rebound:
+        shorter = part(None, "no rebound contact in case " + " or ".join(names[k] for k in no_rebound))
+    else:
+        shorter = part(med["c"] < med["a"])
+    delay = {k: r["seat_time_s"] - r["first_impact_time_s"] for k, r in (("a", a), ("c", c))}
+    if all(math.isfinite(x) for x in delay.values()):
+        later = part(delay["c"] > delay["a"])
+    else:
+        later = part(None, "a case does not sit on the cup within its span")
+    parts = {"faster rise": faster, "shorter contacts": shorter, "later settling": later}
+    v = combine(parts)
     text = (f"impact velocity c {_fmt(c['first_impact_velocity_m_per_s'])} vs a "
-            f"{_fmt(a['first_impact_velocity_m_per_s'])} m/s; rise rate c/a {ratio:.3g} "
+            f"{_fmt(a['first_impact_velocity_m_per_s'])} m/s; rise rate c/a {_fmt(ratio)} "
             f"({_fmt(1e-6 * c['rise_rate_N_per_s'])} vs {_fmt(1e-6 * a['rise_rate_N_per_s'])} N/us); "
-            f"contact {_duration(c['typical_contact_s'])} vs {_duration(a['typical_contact_s'])}; "
-            f"sits at {_ms(c['seat_time_s'])} vs {_ms(a['seat_time_s'])}")
-    return _result("C3", ratio, text, all_some_none([faster, shorter, later]), a=a, c=c,
-                   faster=faster, shorter=shorter, later=later,
+            f"rebound contacts c {len(c['rebound_contacts_s'])} (median {_duration(med['c'])}) vs a "
+            f"{len(a['rebound_contacts_s'])} (median {_duration(med['a'])}); sits {_ms(delay['c'])} vs "
+            f"{_ms(delay['a'])} after the first impact (at {_ms(c['seat_time_s'])} vs {_ms(a['seat_time_s'])})"
+            + _parts_text(parts))
+    return _result("C3", ratio, text, v, a=a, c=c, parts=parts,
+                   part_status=_statuses(parts), median_rebound_contact_s=med, seat_delay_s=delay,
                    faster_impact=c["first_impact_velocity_m_per_s"] > a["first_impact_velocity_m_per_s"])
 
 
@@ -806,9 +935,10 @@ def claim_c5(case_d: xr.Dataset | None) -> ClaimResult:
 
     Number: relative amplitude of the P_max oscillation of case d in contact after sitting.
     Supported >= :data:`C5_SUPPORTED_REL` (0.5), partly >= :data:`C5_PARTLY_REL` (0.1), else
-    contradicted; a supported amplitude becomes partly if the vibration does not grow: the
-    relative amplitude over the last third of the stance phase (after sitting, before
-    :data:`SWING_START_S`) over that of the first third must exceed :data:`C5_GROWTH_RATIO`.
+    contradicted.  Side part "grows" (:func:`with_principal`: a supported amplitude becomes
+    partly unless it holds): the relative amplitude over the last third of the stance phase
+    (after sitting, before :data:`SWING_START_S`) over that of the first third exceeds
+    :data:`C5_GROWTH_RATIO`; not evaluable when either third has no measurable oscillation.
     The span must reach the swing phase.
     """
     why = _missing(fig8_case_d=case_d)
@@ -824,18 +954,21 @@ def claim_c5(case_d: xr.Dataset | None) -> ClaimResult:
     third = (SWING_START_S - ts) / 3.0
     first = oscillation_after_seat(case_d, t_from=ts, t_to=ts + third)
     last = oscillation_after_seat(case_d, t_from=SWING_START_S - third, t_to=SWING_START_S)
-    growth = (last["relative_amplitude"] / first["relative_amplitude"]
-              if first["relative_amplitude"] and math.isfinite(first["relative_amplitude"]) else math.nan)
+    r1, r3 = first["relative_amplitude"], last["relative_amplitude"]
+    if math.isfinite(r1) and math.isfinite(r3):
+        growth = r3 / r1 if r1 > 0 else (math.inf if r3 > 0 else math.nan)
+        grows = part(r3 > C5_GROWTH_RATIO * r1)
+    else:
+        growth = math.nan
+        grows = part(None, "no oscillation measurable in the first or the last third of the stance after sitting")
     rel = whole["relative_amplitude"]
-    v = graded(rel, C5_SUPPORTED_REL, C5_PARTLY_REL)
-    grows = math.isfinite(growth) and growth > C5_GROWTH_RATIO
-    if v == SUPPORTED and not grows:
-        v = PARTLY
+    parts = {"grows": grows}
+    v = with_principal(graded(rel, C5_SUPPORTED_REL, C5_PARTLY_REL), parts)
     text = (f"amplitude / mean {rel:.3g} ({1e-6 * whole['amplitude']:.3g} of {1e-6 * whole['mean']:.3g} MPa) "
             f"after sitting at {_ms(ts)}; stance last / first third {_fmt(growth)} "
-            f"({_fmt(last['relative_amplitude'])} / {_fmt(first['relative_amplitude'])})")
+            f"({_fmt(r3)} / {_fmt(r1)})" + _parts_text(parts))
     return _result("C5", rel, text, v, seat_time_s=ts, whole=whole, first_third=first, last_third=last,
-                   growth=growth, grows=grows)
+                   growth=growth, grows=grows["status"] == HELD, parts=parts, part_status=_statuses(parts))
 
 
 # ---- C6 ---------------------------------------------------------------------------------
@@ -913,7 +1046,8 @@ def claim_c7(case: xr.Dataset | None) -> ClaimResult:
     if stance.sum() < 2 or swing.sum() < 2:
         return _not_evaluated("C7", "too few contact samples in the stance or the swing phase")
     s_st, s_sw = float(np.std(dif[stance])), float(np.std(dif[swing]))
-    ratio = s_st / s_sw if s_sw > 0 else math.inf
+    # dif constant in both phases: no "considerable differences" in stance, ratio 0
+    ratio = s_st / s_sw if s_sw > 0 else (math.inf if s_st > 0 else 0.0)
     text = (f"std of dif: stance {s_st * 1e-18:.4g} MPa^3, swing {s_sw * 1e-18:.4g} MPa^3, ratio {ratio:.3g} "
             f"(mean stance {np.mean(dif[stance]) * 1e-18:.4g}, swing {np.mean(dif[swing]) * 1e-18:.4g} MPa^3)")
     return _result("C7", ratio, text, graded(ratio, C7_SUPPORTED_RATIO, C7_PARTLY_RATIO), seat_time_s=ts,
@@ -921,19 +1055,34 @@ def claim_c7(case: xr.Dataset | None) -> ClaimResult:
 
 
 # ---- C8 ---------------------------------------------------------------------------------
-def _alpha_in_contact_deg(ds: xr.Dataset) -> np.ndarray:
-    ic = ds["in_contact"].values == 1
-    return np.degrees(ds["alpha"].values[ic])
+def _alpha_in_contact_deg(ds: xr.Dataset, t_from: float | None = None, t_to: float | None = None) -> np.ndarray:
+    """alpha [deg] at the contact samples with ``t_from <= t < t_to`` (None: no bound)."""
+    t = ds["time"].values
+    sel = ds["in_contact"].values == 1
+    if t_from is not None:
+        sel &= t >= t_from
+    if t_to is not None:
+        sel &= t < t_to
+    return np.degrees(ds["alpha"].values[sel])
+
+
+def _arc(a: np.ndarray) -> tuple:
+    """(min, max, range) [deg] of alpha samples, NaN without any."""
+    if a.size == 0:
+        return (math.nan, math.nan, math.nan)
+    return (float(a.min()), float(a.max()), float(a.max() - a.min()))
 
 
 def claim_c8(fig10: xr.Dataset | None, fig11: xr.Dataset | None) -> ClaimResult:
     """C8: the trajectory of Fig. 10 (case d, R_b 20 mm) sweeps a wide arc; that of Fig. 11
     (R_b 14 mm, (0, 0.0499) mm) a narrower one around the top, on both sides of 90 deg.
 
-    Number: ratio of the alpha ranges (max - min) in contact over the cycle, Fig. 10 / Fig.
-    11 (the arc of the clearance circle the trajectory touches, impacts included).
-    Supported if the ratio >= :data:`C8_ARC_RATIO` (2) AND Fig. 11's range reaches
-    :data:`C8_SIDE_DEG` (2 deg) below and above 90 deg; partly if one; else contradicted.
+    Both arcs are the alpha ranges (max - min) in contact from :data:`C8_TRANSIENT_S` (10 ms)
+    to the end of the cycle: the sentence describes the motion through the cycle, and the
+    landing of the first milliseconds is left out (its arcs, and the ratio over the whole span,
+    are reported in the details and the text).  Number: the ratio Fig. 10 / Fig. 11.  Parts
+    (:func:`combine`): "wider", the ratio >= :data:`C8_ARC_RATIO` (2); "both sides", Fig. 11's
+    range reaches :data:`C8_SIDE_DEG` (2 deg) below and above 90 deg.
     """
     why = _missing(fig10_case=fig10, fig11_case=fig11)
     if why:
@@ -941,18 +1090,28 @@ def claim_c8(fig10: xr.Dataset | None, fig11: xr.Dataset | None) -> ClaimResult:
     why = _short_of_cycle({"Fig. 10": fig10, "Fig. 11": fig11})
     if why:
         return _not_evaluated("C8", why)
-    a10, a11 = _alpha_in_contact_deg(fig10), _alpha_in_contact_deg(fig11)
+    cut10 = float(fig10["time"].values[0]) + C8_TRANSIENT_S
+    cut11 = float(fig11["time"].values[0]) + C8_TRANSIENT_S
+    a10, a11 = _alpha_in_contact_deg(fig10, cut10), _alpha_in_contact_deg(fig11, cut11)
     if a10.size == 0 or a11.size == 0:
-        return _not_evaluated("C8", "a case is never in contact")
-    r10, r11 = float(a10.max() - a10.min()), float(a11.max() - a11.min())
+        return _not_evaluated("C8", f"a case is not in contact after the first {1e3 * C8_TRANSIENT_S:g} ms")
+    (lo10, hi10, r10), (lo11, hi11, r11) = _arc(a10), _arc(a11)
     ratio = r10 / r11 if r11 > 0 else math.inf
-    wider = ratio >= C8_ARC_RATIO
-    both = a11.min() <= 90.0 - C8_SIDE_DEG and a11.max() >= 90.0 + C8_SIDE_DEG
-    text = (f"alpha in contact: Fig. 10 {a10.min():.1f}-{a10.max():.1f} deg (range {r10:.1f}), Fig. 11 "
-            f"{a11.min():.1f}-{a11.max():.1f} deg (range {r11:.1f}); ratio {ratio:.3g}")
-    return _result("C8", ratio, text, all_some_none([wider, both]), range_fig10_deg=r10, range_fig11_deg=r11,
-                   fig10_deg=(float(a10.min()), float(a10.max())), fig11_deg=(float(a11.min()), float(a11.max())),
-                   wider=wider, both_sides=both)
+    parts = {"wider": part(ratio >= C8_ARC_RATIO),
+             "both sides": part(lo11 <= 90.0 - C8_SIDE_DEG and hi11 >= 90.0 + C8_SIDE_DEG)}
+    start10 = _arc(_alpha_in_contact_deg(fig10, None, cut10))
+    start11 = _arc(_alpha_in_contact_deg(fig11, None, cut11))
+    whole10, whole11 = _arc(_alpha_in_contact_deg(fig10)), _arc(_alpha_in_contact_deg(fig11))
+    ratio_whole = whole10[2] / whole11[2] if whole11[2] > 0 else math.inf
+    ms = f"{1e3 * C8_TRANSIENT_S:g} ms"
+    text = (f"alpha in contact from {ms}: Fig. 10 {lo10:.1f}-{hi10:.1f} deg (range {r10:.1f}), Fig. 11 "
+            f"{lo11:.1f}-{hi11:.1f} deg (range {r11:.1f}); ratio {ratio:.3g}; first {ms}: Fig. 10 range "
+            f"{_fmt(start10[2])}, Fig. 11 {_fmt(start11[2])} deg; whole span ratio {_fmt(ratio_whole)}")
+    return _result("C8", ratio, text, combine(parts), range_fig10_deg=r10, range_fig11_deg=r11,
+                   fig10_deg=(lo10, hi10), fig11_deg=(lo11, hi11), wider=parts["wider"]["status"] == HELD,
+                   both_sides=parts["both sides"]["status"] == HELD, parts=parts, part_status=_statuses(parts),
+                   transient_s=C8_TRANSIENT_S, transient_fig10_deg=start10, transient_fig11_deg=start11,
+                   whole_fig10_deg=whole10, whole_fig11_deg=whole11, ratio_whole_span=ratio_whole)
 
 
 # ---- C9 ---------------------------------------------------------------------------------
@@ -975,20 +1134,17 @@ def claim_c9(case_d: xr.Dataset | None, case_a: xr.Dataset | None, fig11: xr.Dat
     """C9: case d oscillates more than case (0, 0.0499) mm, because its initial tangential
     impact velocity is larger (Figs. 10-11).
 
-    The claim has an observation and a cause, tested on two pairs with the relative
-    amplitude of the P_max oscillation in contact after sitting (:func:`oscillation`):
+    The verdict follows the causal pair, case d over case a: the same cup, so only the
+    initial condition, and with it the tangential impact velocity, differs.  Principal part:
+    the ratio of the relative amplitudes of the P_max oscillation in contact after sitting
+    (:func:`oscillation_after_seat`), graded >= :data:`C9_SUPPORTED_RATIO` (1.5) supported,
+    >= :data:`C9_PARTLY_RATIO` (1.1) partly, else contradicted.  Side part (the premise of
+    "because"): case d's tangential impact velocity (:func:`tangential_impact_velocity`) is
+    larger than case a's; not evaluable without velocities or an impact.  A supported ratio
+    becomes partly unless the premise holds (:func:`with_principal`).
 
-    * observation, the article's own pair: the Fig. 10 case (d, R_b 20 mm) over the Fig. 11
-      case ((0, 0.0499) mm, R_b 14 mm);
-    * cause, the same pair of initial conditions in the same cup: case d over case a, so that
-      only the initial condition (and with it the tangential impact velocity) differs.
-
-    Each ratio is graded: >= :data:`C9_SUPPORTED_RATIO` (1.5) holds, >=
-    :data:`C9_PARTLY_RATIO` (1.1) holds partly, below does not.  Supported if both hold,
-    contradicted if neither holds even partly, else partly.  Number: the observation ratio
-    (the cause ratio when no Fig. 11 case is given, then graded alone).  Reported too: the
-    tangential impact velocities (:func:`tangential_impact_velocity`) and the alpha
-    oscillation amplitudes.
+    The article's own pair, the Fig. 10 case over the Fig. 11 case, differs in the cup radius
+    too (20 and 14 mm); its ratio is reported in the details and the text and not counted.
     """
     why = _missing(fig8_case_d=case_d, fig8_case_a=case_a)
     if why:
@@ -1006,44 +1162,38 @@ def claim_c9(case_d: xr.Dataset | None, case_a: xr.Dataset | None, fig11: xr.Dat
            for k, ds in (("d", case_d), ("a", case_a), ("fig11", fig11)) if ds is not None}
     vt = {k: tangential_impact_velocity(ds) for k, ds in (("d", case_d), ("a", case_a), ("fig11", fig11))
           if ds is not None}
-    grades = [graded(cause, C9_SUPPORTED_RATIO, C9_PARTLY_RATIO)]
+    if math.isfinite(vt["d"]) and math.isfinite(vt["a"]):
+        premise = part(vt["d"] > vt["a"])
+    else:
+        premise = part(None, "no tangential impact velocity (no velocities or no impact)")
+    parts = {"d's tangential impact velocity larger": premise}
+    v = with_principal(graded(cause, C9_SUPPORTED_RATIO, C9_PARTLY_RATIO), parts)
     details = {"d": od, "a": oa, "cause_ratio": cause, "alpha_amplitude_deg": amp,
-               "tangential_impact_velocity_m_per_s": vt}
-    text = ""
-    value = cause
+               "tangential_impact_velocity_m_per_s": vt, "parts": parts, "part_status": _statuses(parts)}
+    text = (f"same cup, d / a {cause:.3g} ({od['relative_amplitude']:.3g} / {oa['relative_amplitude']:.3g}); "
+            "tangential impact velocity " + ", ".join(f"{k} {_fmt(v_)}" for k, v_ in vt.items()) + " m/s; "
+            "alpha amplitude " + ", ".join(f"{k} {_fmt(v_)}" for k, v_ in amp.items()) + " deg")
     o11 = oscillation_after_seat(fig11) if fig11 is not None else None
     if o11 is not None and math.isfinite(o11["relative_amplitude"]):
         observation = ratio(od["relative_amplitude"], o11["relative_amplitude"])
-        grades.insert(0, graded(observation, C9_SUPPORTED_RATIO, C9_PARTLY_RATIO))
         details |= {"fig11": o11, "observation_ratio": observation}
-        value = observation
-        text = (f"Fig. 10 / Fig. 11 {observation:.3g} ({od['relative_amplitude']:.3g} / "
-                f"{o11['relative_amplitude']:.3g}); ")
-    else:
-        text = "no Fig. 11 case: cause only; "
-    text += (f"same cup, d / a {cause:.3g} ({od['relative_amplitude']:.3g} / {oa['relative_amplitude']:.3g}); "
-             "tangential impact velocity " + ", ".join(f"{k} {_fmt(v)}" for k, v in vt.items()) + " m/s; "
-             "alpha amplitude " + ", ".join(f"{k} {_fmt(v)}" for k, v in amp.items()) + " deg")
-    if all(g == SUPPORTED for g in grades):
-        v = SUPPORTED
-    elif all(g == CONTRADICTED for g in grades):
-        v = CONTRADICTED
-    else:
-        v = PARTLY
-    details["grades"] = grades
-    return _result("C9", value, text, v, **details)
+        text += (f"; not counted (cup radius differs too): Fig. 10 / Fig. 11 {observation:.3g} "
+                 f"({od['relative_amplitude']:.3g} / {o11['relative_amplitude']:.3g})")
+    return _result("C9", cause, text + _parts_text(parts), v, **details)
 
 
 # ---- C10 --------------------------------------------------------------------------------
 def claim_c10(fig11: xr.Dataset | None) -> ClaimResult:
-    """C10: the head spends a small share of the cycle in the alpha sub-interval containing
-    90 deg; P_max is greater for alpha > 90 deg than for alpha <= 90 deg (Fig. 11).
+    """C10: the head spends only about 1 % of the walking cycle in the alpha sub-interval
+    containing 90 deg; P_max is greater for alpha > 90 deg than for alpha <= 90 deg (Fig. 11).
 
     Number: the share [%] of the span in contact in the sub-interval containing 90 deg (the
     dataset's ``contact_share`` per ``alpha_bin``; when 90 deg is an edge, both neighbours
-    contain it and the larger share counts).  Checks: that share <= :data:`C10_SMALL_SHARE_PCT`
-    (10 %); mean P_max over the contact samples with alpha > 90 deg greater than over those
-    with alpha <= 90 deg.  Supported if both, partly if one, contradicted if none.
+    contain it and the larger share is the number).  Parts (:func:`combine`): "about 1 %",
+    every sub-interval containing 90 deg has a share within a factor :data:`C10_SHARE_FACTOR`
+    (2) of :data:`C10_SHARE_PCT` (1 %), i.e. 0.5-2 %; "greater above 90 deg", the mean P_max
+    over the contact samples with alpha > 90 deg exceeds that over those with alpha <= 90 deg,
+    not evaluable when one side has no contact sample.
     """
     why = _missing(fig11_case=fig11)
     if why:
@@ -1060,18 +1210,27 @@ def claim_c10(fig11: xr.Dataset | None) -> ClaimResult:
         return _not_evaluated("C10", "no alpha sub-interval contains 90 deg")
     k = int(sel[np.argmax(share[sel])])
     s90 = float(share[k])
+    band = (C10_SHARE_PCT / C10_SHARE_FACTOR, C10_SHARE_PCT * C10_SHARE_FACTOR)
+    about = part(all(band[0] <= share[i] <= band[1] for i in sel))
     a = _alpha_in_contact_deg(fig11)
     p = fig11["p_max_dyn"].values[fig11["in_contact"].values == 1]
     above, below = p[a > 90.0], p[a <= 90.0]
     p_above = float(above.mean()) if above.size else math.nan
     p_below = float(below.mean()) if below.size else math.nan
-    small = s90 <= C10_SMALL_SHARE_PCT
-    greater = bool(above.size and below.size and p_above > p_below)
-    text = (f"{s90:.2f} % of the span in [{lo[k]:g}, {hi[k]:g}] deg; mean P_max alpha > 90: {_fmt(1e-6 * p_above, 4)} "
-            f"MPa ({100 * above.size / max(a.size, 1):.1f} % of the contact), alpha <= 90: {_fmt(1e-6 * p_below, 4)} MPa")
-    return _result("C10", s90, text, all_some_none([small, greater]), bin_deg=(float(lo[k]), float(hi[k])),
-                   share_pct=s90, mean_p_above_MPa=1e-6 * p_above, mean_p_below_MPa=1e-6 * p_below,
-                   small=small, greater=greater)
+    if above.size and below.size:
+        greater = part(p_above > p_below)
+    else:
+        greater = part(None, f"no contact sample with alpha {'> 90' if not above.size else '<= 90'} deg")
+    parts = {"about 1 %": about, "greater above 90 deg": greater}
+    shares = ", ".join(f"{share[i]:.2f} % in [{lo[i]:g}, {hi[i]:g}] deg" for i in sel)
+    text = (f"{shares} (about 1 %: {band[0]:g}-{band[1]:g} %); mean P_max alpha > 90: {_fmt(1e-6 * p_above, 4)} "
+            f"MPa ({100 * above.size / max(a.size, 1):.1f} % of the contact), alpha <= 90: {_fmt(1e-6 * p_below, 4)} MPa"
+            + _parts_text(parts))
+    return _result("C10", s90, text, combine(parts), bin_deg=(float(lo[k]), float(hi[k])),
+                   share_pct=s90, shares_pct=[float(share[i]) for i in sel], band_pct=band,
+                   mean_p_above_MPa=1e-6 * p_above, mean_p_below_MPa=1e-6 * p_below,
+                   about=about["status"] == HELD, greater=greater["status"] == HELD, parts=parts,
+                   part_status=_statuses(parts))
 
 
 # ---- C11 --------------------------------------------------------------------------------
@@ -1115,8 +1274,9 @@ def claim_c11(high: xr.Dataset | None, low: xr.Dataset | None) -> ClaimResult:
     (:func:`friction_scaling`).  Checks: (a) that number within a factor
     :data:`C11_SCALE_FACTOR` (1.5) of 1; (b) :func:`moment_load_correlation` of the high
     friction case >= :data:`C11_MIN_CORRELATION` (0.9); (c) cycle-mean P_max changes by less
-    than :data:`C11_MAX_P_CHANGE` (1 %).  Supported if all three, contradicted if none, else
-    partly.  The friction part |M - I theta''| and its share over the inertial part are
+    than :data:`C11_MAX_P_CHANGE` (1 %); (b) is not evaluable when the correlation is undefined
+    (no contact after sitting, or |M| or f_y constant).  Combined with :func:`combine`.  The
+    friction part |M - I theta''| and its share over the inertial part are
     reported too.
     """
     why = _friction_pair_problem(high, low) or _short_of_cycle({"high friction": high, "low friction": low})
@@ -1127,18 +1287,23 @@ def claim_c11(high: xr.Dataset | None, low: xr.Dataset | None) -> ClaimResult:
     linear = abs(math.log(scale)) <= math.log(C11_SCALE_FACTOR) if scale > 0 and math.isfinite(scale) else False
     corr = moment_load_correlation(high)
     corr_low = moment_load_correlation(low)
-    follows = math.isfinite(corr) and corr >= C11_MIN_CORRELATION
     dp = r["p_max_ratio"] - 1.0
-    barely = abs(dp) < C11_MAX_P_CHANGE
+    parts = {"linear": part(linear),
+             "follows the load": part(corr >= C11_MIN_CORRELATION) if math.isfinite(corr) else part(
+                 None, "no correlation: no contact after sitting, or |M| or f_y constant there"),
+             "pressure barely affected": part(abs(dp) < C11_MAX_P_CHANGE)}
+    follows = parts["follows the load"]["status"] == HELD
+    barely = parts["pressure barely affected"]["status"] == HELD
     h = r["high"]
     dominance = (h["mean_abs_friction_moment_N_m"] / h["mean_abs_inertial_moment_N_m"]
                  if h["mean_abs_inertial_moment_N_m"] > 0 else math.inf)
     text = (f"friction ratio {r['friction_ratio']:.4g}, |M| ratio {r['moment_ratio']:.4g} (x{scale:.3g} of it; "
             f"friction part {r['friction_moment_ratio']:.4g}); corr(|M|, f_y) {_fmt(corr)} (low friction "
-            f"{_fmt(corr_low)}); |R_j mu F_n| / |I theta''| {_fmt(dominance)}; P_max {100 * dp:+.3f} %")
-    return _result("C11", scale, text, all_some_none([linear, follows, barely]), scaling=r, linear=linear,
+            f"{_fmt(corr_low)}); |R_j mu F_n| / |I theta''| {_fmt(dominance)}; P_max {100 * dp:+.3f} %"
+            + _parts_text(parts))
+    return _result("C11", scale, text, combine(parts), scaling=r, linear=linear,
                    correlation=corr, correlation_low=corr_low, follows=follows, p_change=dp, barely=barely,
-                   friction_over_inertia=dominance)
+                   friction_over_inertia=dominance, parts=parts, part_status=_statuses(parts))
 
 
 # ---- C12 --------------------------------------------------------------------------------
@@ -1164,8 +1329,9 @@ def claim_c12(high: xr.Dataset | None, low: xr.Dataset | None) -> ClaimResult:
             f"high {h['impacts_before_seat']} ({h['rebounds_before_seat']} rebounds); sits at low "
             f"{_ms(lo['seat_time_s'])}, high {_ms(h['seat_time_s'])} (F_n within 10 % of the load from low "
             f"{_ms(settled['low'])}, high {_ms(settled['high'])})")
-    return _result("C12", lo["seat_time_s"] - h["seat_time_s"], text, all_some_none([more, later]), high=h, low=lo,
-                   more_impacts=more, later=later, settle_time_s=settled)
+    parts = {"more impacts": part(more), "sits later": part(later)}
+    return _result("C12", lo["seat_time_s"] - h["seat_time_s"], text, combine(parts), high=h, low=lo,
+                   more_impacts=more, later=later, settle_time_s=settled, parts=parts, part_status=_statuses(parts))
 
 
 # ---- all twelve -------------------------------------------------------------------------
