@@ -435,8 +435,8 @@ STATEMENTS = {
                               "arc around the top, on both sides of 90 deg."),
     "C9": ("5.1, Figs 10-11", "Case (0.0489, 0.01) mm oscillates more than case (0, 0.0499) mm, because its initial "
                               "tangential impact velocity is larger."),
-    "C10": ("5.1, Fig 11", "The head spends only a small share of the cycle in the alpha sub-interval that contains "
-                           "90 deg, and the maximum contact pressures for alpha > 90 deg are greater than those for "
+    "C10": ("5.1, Fig 11", "The head spends only about 1 % of the walking cycle in the alpha sub-interval that "
+                           "contains 90 deg, and the maximum contact pressures for alpha > 90 deg are greater than those for "
                            "alpha <= 90 deg."),
     "C11": ("5.2, Fig 12", "The moment is linear in the friction coefficient: 1000x less friction gives about 1000x "
                            "less moment; the moment follows the trend of the external force (friction dominates the "
