@@ -7,14 +7,26 @@ or contact, each with its own tolerances and maximum step) and returns a
 with one of the kinds of :data:`FAILURES`.  Both engines share the helpers here, so that
 they log events, choose the next mode and check their samples in the same way.
 
-Both engines apply the same event rule.  A segment ends when delta = r - c changes sign
-over an accepted step in the segment's direction (rising in free flight, falling in
-contact), at the root of delta on the step's dense output.  One case needs more: a
-separation root found a rounding error on the penetrating side (delta = +1e-20 m, say),
-with the head pushed straight back into the cup, gives a free-flight step that penetrates
-at both ends and shows no sign change; the entry would be missed and the head would fly
-on through the cup wall.  So a free-flight step with delta > 0 at both ends ends the
-segment at its start: the head re-enters contact where it left it.
+Both engines apply the same event rule, written once for the Python steppers
+(:func:`crossing`, :func:`root_past`) and once for the numba ones
+(:func:`hipdyn.engines.kernels._step_event`).  A segment ends when delta = r - c changes sign
+over an accepted step in the segment's direction: from delta <= 0 to delta > 0 in free flight
+(impact), from delta >= 0 to delta < 0 in contact (separation).  The event time is the root
+of delta on the step's dense output (Brent's method, tolerance 4 eps (1 + |t|)), moved, when
+it lies on the side the event leaves or on zero, by one, two, four, ... tolerances until
+delta is on the side the event leads to.  So each segment starts strictly on its own side:
+a free flight at delta < 0, a contact at delta > 0.  Without the move a separation root can
+lie a rounding error inside the cup (delta = +3.6e-18 m, say): at a grazing separation the
+head dips away and comes back within one free-flight step, the step penetrates at both ends
+and shows no sign change, and neither "no event" (the head flies through the wall) nor
+"re-enter at the step's start" (contact and free flight then alternate at one instant for
+ever) is right.  With the move the first free-flight step starts outside and the re-entry is
+an ordinary sign change.
+
+No configuration may spend its budgets at one instant: :data:`STALL_EVENTS` events within
+:data:`STALL_SPAN_S` (:func:`next_mode`), or steps so small that the span left would need
+more than :data:`STALL_BUDGET_FACTOR` times the step budget (:class:`ProgressGuard`), fail
+the case with kind ``stall``, naming the time, the mode, delta and delta'.
 """
 
 from __future__ import annotations
@@ -27,6 +39,7 @@ import numpy as np
 from ..model.params import Case, output_count
 
 FREE, CONTACT = 0, 1
+EPS = float(np.finfo(float).eps)
 EVENT_IMPACT, EVENT_SEPARATION = 1, -1
 EVENT_NAMES = {EVENT_IMPACT: "impact", EVENT_SEPARATION: "separation"}
 
@@ -40,6 +53,7 @@ FAILURES = {
     "steps": "step budget exceeded: {value} steps taken, solver.max_steps = {limit}",
     "wall": "wall-clock budget exceeded: {value:.1f} s elapsed, solver.max_wall_time_s = {limit:g} s",
     "nan": "non-finite state",
+    "stall": "no progress: {what}, in {mode}, delta = {delta:.3e} m, delta' = {delta_dot:.3e} m/s",
     "penetration": "penetration {value:.3e} m exceeds {limit:.3e} m (solver.max_penetration_fraction = {fraction:g} of the clearance)",
 }
 
@@ -102,9 +116,104 @@ class Trajectory:
     wall_time: float
 
 
+#: events within :data:`STALL_SPAN_S` that make a stall: a head that bounces, 50 contacts and
+#: 50 flights within a nanosecond, has stopped advancing (a contact of a ceramic head lasts
+#: microseconds even at the smallest impact velocities)
+STALL_EVENTS = 100
+#: the span of time [s] in which :data:`STALL_EVENTS` events mean that the time has stopped
+STALL_SPAN_S = 1.0e-9
+#: the window of accepted steps over which :class:`ProgressGuard` measures the rate of progress
+STALL_STEPS = 1 << 14
+#: a case fails as stalled when, at the rate of its last :data:`STALL_STEPS` steps, the rest of
+#: its span would need more than this many times its step budget (solver.max_steps)
+STALL_BUDGET_FACTOR = 10
+
+
+def crossing(direction: float, g: float, g_new: float) -> bool:
+    """Whether delta crosses zero over a step in the segment's direction: from ``g`` <= 0 to
+    ``g_new`` > 0 in free flight (``direction`` +1), from >= 0 to < 0 in contact (-1) [m]."""
+    return direction * g <= 0 and direction * g_new > 0
+
+
+def root_past(g_fun, sol, root: float, t: float, direction: float) -> float:
+    """The event time [s]: Brent's ``root`` of ``g_fun(x, sol(x))`` over a step that ends at
+    ``t``, moved onto the side the event leads to (module notes; the numba twin is
+    :func:`hipdyn.engines.kernels._root_past`, the same operations)."""
+    if direction * g_fun(root, sol(root)) > 0:
+        return root
+    step = 4 * EPS * (1.0 + abs(root))
+    x = root + step
+    while x < t:
+        if direction * g_fun(x, sol(x)) > 0:
+            return x
+        step = 2.0 * step
+        x = root + step
+    return t
+
+
+def _delta_and_rate(z) -> tuple[float, float]:
+    """r and r' [m, m s-1] of a planar state (x, y, vx, vy) or a spatial one in the engines'
+    order (x, y, vx, vy, z, vz)."""
+    z = [float(v) for v in z]
+    if len(z) == 6:
+        x, y, vx, vy, w, vw = z
+    else:
+        x, y, vx, vy = z
+        w = vw = 0.0
+    r = math.sqrt(x * x + y * y + w * w)
+    return r, (x * vx + y * vy + w * vw) / r if r > 0 else 0.0
+
+
+def stall_error(case: Case, t: float, z, mode: int, what: str) -> SimulationError:
+    """The failure of a case whose time has stopped advancing at ``t`` [s] in ``mode``, with
+    state ``z``; ``what`` says how that was seen."""
+    r, rate = _delta_and_rate(z)
+    return SimulationError(
+        case.name, t, "stall", what=what, mode="contact" if mode == CONTACT else "free flight",
+        delta=r - case.geometry.clearance, delta_dot=rate,
+    )
+
+
+class ProgressGuard:
+    """Fails a case whose accepted steps have all but stopped advancing the time.
+
+    :meth:`check` is called at the budget checks (at least every :data:`CHECK_EVERY` steps)
+    with the step count and the time reached.  Every :data:`STALL_STEPS` steps or more it
+    measures the time those steps advanced; when, at that rate, the rest of the span would need
+    more than :data:`STALL_BUDGET_FACTOR` times the step budget, the case fails at once with
+    :func:`stall_error` instead of after the whole budget (or the wall-clock budget, when the
+    steps are slow).  A case whose steps stay that small cannot finish within its budget, so
+    this ends no case that could have finished, unless its steps grow again a
+    :data:`STALL_BUDGET_FACTOR`-fold within the budget.
+    """
+
+    def __init__(self, case: Case, t0: float):
+        self.case = case
+        self.limit = STALL_BUDGET_FACTOR * case.solver.max_steps
+        self.ref_steps = 0
+        self.ref_t = t0
+
+    def check(self, steps: int, t: float, z, mode: int) -> None:
+        n = steps - self.ref_steps
+        if n < STALL_STEPS:
+            return
+        advanced = t - self.ref_t
+        rest = self.case.t_end - t
+        if rest > 0 and rest * n > self.limit * advanced:
+            need = rest * n / advanced if advanced > 0 else math.inf
+            raise stall_error(
+                self.case, t, z, mode,
+                f"the last {n} steps advanced t by {advanced:.3g} s, so the {rest:.3g} s left need ~{need:.2g} steps, "
+                f"over {STALL_BUDGET_FACTOR}x solver.max_steps = {self.case.solver.max_steps}",
+            )
+        self.ref_steps, self.ref_t = steps, t
+
+
 def next_mode(mode: int, v_imp: float, events: EventLog, t_ev: float, z_ev, case: Case) -> tuple[int, float]:
     """Log the event that ends a segment in ``mode`` and return the next mode and the
     impact velocity of the contact it starts, floored (kept unchanged on separation).
+    Raises the ``stall`` failure when this event is the :data:`STALL_EVENTS`-th within
+    :data:`STALL_SPAN_S`.
 
     v_imp is, by ``contact.impact_velocity``: ``"entry"`` delta_dot at this impact;
     ``"first_impact"`` delta_dot at the first impact of the run; ``"fixed"`` the configured
@@ -112,6 +221,8 @@ def next_mode(mode: int, v_imp: float, events: EventLog, t_ev: float, z_ev, case
     """
     kind = EVENT_IMPACT if mode == FREE else EVENT_SEPARATION
     events.add(t_ev, kind, z_ev)
+    if len(events.t) >= STALL_EVENTS and t_ev - events.t[-STALL_EVENTS] < STALL_SPAN_S:
+        raise stall_error(case, t_ev, z_ev, mode, f"{STALL_EVENTS} contact events within {STALL_SPAN_S:g} s")
     if mode == FREE:
         how = case.contact.impact_velocity
         if how == "fixed":

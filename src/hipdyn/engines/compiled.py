@@ -22,6 +22,7 @@ from .base import (
     CONTACT,
     FREE,
     EventLog,
+    ProgressGuard,
     SimulationError,
     Trajectory,
     next_mode,
@@ -125,8 +126,10 @@ class _Budget:
     at, the first multiple of CHECK_EVERY above ``max_steps``.
     """
 
-    def __init__(self, name: str, solver, t_wall: float, progress=None, cap: int | None = None):
-        self.name = name
+    def __init__(self, case: Case, t_wall: float, progress=None, cap: int | None = None):
+        solver = case.solver
+        self.name = case.name
+        self.guard = ProgressGuard(case, case.t_start)
         self.max_steps = solver.max_steps
         self.max_wall = solver.max_wall_time
         self.t_wall = t_wall
@@ -139,9 +142,10 @@ class _Budget:
         self.last_stop = (self.max_steps // CHECK_EVERY + 1) * CHECK_EVERY
         self.first_stop = min(self.stride, self.last_stop)
 
-    def check(self, steps: int, stop: int, t_here: float) -> int:
+    def check(self, steps: int, stop: int, t_here: float, z, mode: int) -> int:
         """The checks at a return with ``steps`` >= ``stop`` steps done, at time ``t_here``
-        [s]; returns the next stop.  Raises SimulationError (kinds ``steps``, ``wall``)."""
+        [s] with state ``z`` in ``mode``; returns the next stop.  Raises SimulationError
+        (kinds ``steps``, ``wall``, ``stall``: :class:`~hipdyn.engines.base.ProgressGuard`)."""
         self.stride = min(2 * self.stride, self.max_stride)
         after = min(stop + self.stride, self.last_stop) if stop < self.last_stop else stop + self.stride
         if steps > self.max_steps:
@@ -149,6 +153,7 @@ class _Budget:
         now = _time.perf_counter()
         if now > self.deadline:
             raise SimulationError(self.name, t_here, "wall", value=now - self.t_wall, limit=self.max_wall)
+        self.guard.check(steps, t_here, z, mode)
         if self.progress is not None:
             self.progress(t_here)
         return after
@@ -181,7 +186,7 @@ def simulate_compiled(case: Case, progress=None, on_steps=None):
     """
     t_wall = _time.perf_counter()
     # the record is handed over at returns: with on_steps they come at least that often
-    budget = _Budget(case.name, case.solver, t_wall, progress, HANDOVER_STEPS if on_steps is not None else None)
+    budget = _Budget(case, t_wall, progress, HANDOVER_STEPS if on_steps is not None else None)
     grid = output_grid(case.t_start, case.t_end, case.output_step)
     grid_z = np.empty((grid.size, 4))
     grid_contact = np.zeros(grid.size, dtype=bool)
@@ -231,7 +236,7 @@ def simulate_compiled(case: Case, progress=None, on_steps=None):
             if on_steps is not None and rec.n > HANDOVER_STEPS:
                 seg_start = _hand_over(rec, seg_start, mode == CONTACT, vimp_here, on_steps)
             if ist[I_STEPS] >= ist[I_STOP]:
-                ist[I_STOP] = budget.check(int(ist[I_STEPS]), int(ist[I_STOP]), float(rec.t[rec.n - 1]))
+                ist[I_STOP] = budget.check(int(ist[I_STEPS]), int(ist[I_STOP]), float(rec.t[rec.n - 1]), y, mode)
             if code in (RUNNING, BUFFER_FULL):
                 continue
             break

@@ -736,6 +736,50 @@ def _brentq(xa, xb, t_old, h, y_old, Q, c, tmp, fast):
 
 
 @njit(**_JIT)
+def _root_past(root, t, direction, t_old, h, y_old, Q, c, tmp, fast):
+    """The event time: the Brent root ``root`` of delta on the step's dense output, moved
+    onto the side the event leads to (delta > 0 after an impact, ``direction`` +1; delta < 0
+    after a separation, -1) when it lies on the other side or on zero.
+
+    Brent's root is within its tolerance tol = 4 eps (1 + |root|) [s] of the crossing, on
+    either side.  A root on the side it left starts the next segment there: a separation state
+    with delta = +1e-18 m starts a free flight that is already "in contact".  So the root is
+    moved to root + tol, root + 2 tol, root + 4 tol, ... up to the step's end ``t`` (where
+    delta is on the new side), the first of these on the new side.  Each segment then starts
+    strictly on its own side of delta = 0, and a sign change of delta over a step, in the
+    event's direction, is the only event rule (:mod:`hipdyn.engines.base`).
+    """
+    if direction * _event_at(root, t_old, h, y_old, Q, c, tmp, fast) > 0:
+        return root
+    step = 4 * EPS * (1.0 + abs(root))
+    x = root + step
+    while x < t:
+        if direction * _event_at(x, t_old, h, y_old, Q, c, tmp, fast) > 0:
+            return x
+        step = 2.0 * step
+        x = root + step
+    return t
+
+
+@njit(**_JIT)
+def _step_event(direction, g, g_new, t_old, t, y_old, K, Q, c, tmp, fast):
+    """The event test of one accepted step from ``t_old`` to ``t`` [s], with delta = ``g`` at
+    its start and ``g_new`` at its end [m] (:mod:`hipdyn.engines.base`): returns
+    (code, t_out, have_q).  code 1: a crossing in the segment's direction (delta from <= 0 to
+    > 0 in free flight, ``direction`` +1; from >= 0 to < 0 in contact, -1), t_out the event
+    time (:func:`_root_past`) and Q the step's dense output; code 0: no event, t_out = t; a
+    negative code: the root failed (ROOT_*).  Shared by the planar and spatial loops."""
+    if not (direction * g <= 0 and direction * g_new > 0):
+        return 0, t, False
+    h = t - t_old
+    _dense_q(K, Q, fast)
+    root, code = _brentq(t_old, t, t_old, h, y_old, Q, c, tmp, fast)
+    if code != 0:
+        return code, t, True
+    return 1, _root_past(root, t, direction, t_old, h, y_old, Q, c, tmp, fast), True
+
+
+@njit(**_JIT)
 def _start(mode, p, tol, st, y, f, work, ist):
     """A segment's solver start: f = fun(t0, y0), the initial step, g = delta(y0)
     (RungeKutta.__init__ and the event set-up of solve_ivp)."""
@@ -788,24 +832,10 @@ def _make_advance(FAST):
             g = st[S_G]
             g_new = _penetration(y, c)
             st[S_G] = g_new
-            active = (direction > 0 and g <= 0 and g_new >= 0) or (direction < 0 and g >= 0 and g_new <= 0)
-            # penetrating at both ends of a free-flight step: the entry is at its start
-            # (as the solve_ivp engine, see hipdyn.engines.base)
-            stuck = direction > 0 and g > 0 and g_new > 0
-            have_q = False
-            t_out = t
-            if stuck:
-                _dense_q(K, Q, fast)
-                have_q = True
-                t_out = t_old
-                active = True
-            elif active:
-                _dense_q(K, Q, fast)
-                have_q = True
-                root, code = _brentq(t_old, t, t_old, h, y_old, Q, c, tmp, fast)
-                if code != 0:
-                    return code
-                t_out = root
+            code, t_out, have_q = _step_event(direction, g, g_new, t_old, t, y_old, K, Q, c, tmp, fast)
+            if code < 0:
+                return code
+            active = code == 1
             i = ist[I_GRID]
             j = i
             while j < n_grid and grid[j] <= t_out:

@@ -54,11 +54,14 @@ from .base import (
     CONTACT,
     FREE,
     EventLog,
+    ProgressGuard,
     SimulationError,
     Trajectory,
     check_samples,
+    crossing,
     next_mode,
     output_grid,
+    root_past,
     state_failure,
 )
 
@@ -125,21 +128,13 @@ def _recording(method: str = "RK45"):
                 g_fun, direction = self._event
                 g, g_new = self._g, g_fun(t, self.y)
                 self._g = g_new
-                # find_active_events, for one event and two floats
-                up = g <= 0 and g_new >= 0
-                down = g >= 0 and g_new <= 0
-                if direction > 0 and g > 0 and g_new > 0:
-                    # penetrating at both ends of a free-flight step: a separation root that
-                    # lies a rounding error inside the cup, with the head pushed straight
-                    # back; the entry is at the step's start (see hipdyn.engines.base)
-                    sol = self._step_dense_output(t_old)
-                    root = t_old
-                elif (up and direction > 0) or (down and direction < 0) or ((up or down) and direction == 0):
+                if crossing(direction, g, g_new):
                     sol = self._step_dense_output(t_old)
                     try:
                         root = solve_event_equation(g_fun, sol, t_old, t)
                     except ValueError as exc:  # brentq: NaN, or no sign change on the interpolant
                         raise _Budget("nan" if "NaN" in str(exc) else "solver", f"event root: {exc}") from None
+                    root = root_past(g_fun, sol, root, t, direction)
             t_out = t if root is None else root
             rec(t, self.y, store=root is None or t <= root)
             if root is None and self._event is not None and not g_new <= self._bound:
@@ -190,6 +185,7 @@ class _Recorder:
         self.max_wall = case.solver.max_wall_time
         self.start = _time.perf_counter()
         self.progress = progress
+        self.guard = ProgressGuard(case, case.t_start)
         self.n = 0
 
     def append(self, t, z):
@@ -211,6 +207,7 @@ class _Recorder:
             now = _time.perf_counter()
             if now > self.deadline:
                 raise _Budget("wall", now - self.start)
+            self.guard.check(self.n, t, z, self.mode)
             if self.progress is not None:
                 self.progress(t)
 

@@ -3,7 +3,7 @@
 The scheme of :mod:`hipdyn.engines.scipy_rk45` on the 6-component state [x, y, z, vx, vy, vz]:
 the same recording RK45 stepper, the same segments (free flight / contact, each with its
 mode's tolerances and maximum step), the same directed entry and exit events on
-delta = |r| - c, the same rule for a free-flight step that penetrates at both ends, and the
+delta = |r| - c, the same event rule (:mod:`hipdyn.engines.base`), and the
 same impact velocity rule (:func:`hipdyn.engines.base.next_mode`).  The right-hand sides are
 the numba kernel :func:`hipdyn.engines.spatial_kernels.spatial_rhs_into` when numba is there (the
 plain-Python ones of :class:`~hipdyn.model.spatial.SpatialModel` otherwise; both give the
@@ -332,7 +332,7 @@ def simulate_spatial_compiled(case: SpatialCase, progress=None) -> Trajectory:
 
     base = case.base
     t_wall = _time.perf_counter()
-    budget = _Budget(case.name, base.solver, t_wall, progress)
+    budget = _Budget(base, t_wall, progress)
     grid = output_grid(base.t_start, base.t_end, base.output_step)
     grid_z = np.empty((grid.size, 6))
     grid_contact = np.zeros(grid.size, dtype=bool)
@@ -385,7 +385,7 @@ def simulate_spatial_compiled(case: SpatialCase, progress=None) -> Trajectory:
             code = advance(mode, p, q, tol, st, ist, y, f, K, y_old, Q, work, grid, grid_z, rec.t, rec.z)
             rec.n = int(ist[I_REC])
             if ist[I_STEPS] >= ist[I_STOP]:
-                ist[I_STOP] = budget.check(int(ist[I_STEPS]), int(ist[I_STOP]), float(rec.t[rec.n - 1]))
+                ist[I_STOP] = budget.check(int(ist[I_STEPS]), int(ist[I_STOP]), float(rec.t[rec.n - 1]), y, mode)
             if code in (sk.RUNNING, sk.BUFFER_FULL):
                 continue
             break

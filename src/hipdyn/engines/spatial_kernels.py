@@ -4,8 +4,8 @@ a compiled twin of the spatial solve_ivp engine (:mod:`hipdyn.engines.spatial`).
 The twin is the planar compiled engine's scheme (:mod:`hipdyn.engines.kernels`) on the
 6-component state in the spatial engine's order [x, y, vx, vy, z, vz]: scipy's RK45
 (Dormand-Prince 5(4), its step-size controller and first-step rule), the directed contact
-events on delta = |r| - c with scipy's brentq on the step's dense output, the rule for a
-free-flight step that penetrates at both ends, the output grid from the dense output, and the
+events on delta = |r| - c with scipy's brentq on the step's dense output and the event rule
+of :mod:`hipdyn.engines.base` (the shared :func:`hipdyn.engines.kernels._step_event`), the output grid from the dense output, and the
 penetration bound checked at every accepted step.  The error norm is the spatial engine's,
 ||e / scale||_2 / 2 (the RMS over the in-plane pair, see :mod:`hipdyn.engines.spatial`).
 
@@ -81,7 +81,6 @@ from .kernels import (
     S_T,
     SAFETY,
     TOO_SMALL_STEP,
-    _brentq,
     _bsum4,
     _dense_batch,
     _dense_eval,
@@ -92,6 +91,7 @@ from .kernels import (
     _pymax,
     _pymin,
     _qp,
+    _step_event,
     load,
 )
 
@@ -544,22 +544,10 @@ def _make_advance6(FAST):
             g = st[S_G]
             g_new = _penetration(y, c)
             st[S_G] = g_new
-            active = (direction > 0 and g <= 0 and g_new >= 0) or (direction < 0 and g >= 0 and g_new <= 0)
-            stuck = direction > 0 and g > 0 and g_new > 0
-            have_q = False
-            t_out = t
-            if stuck:
-                _dense_q(K, Q, fast)
-                have_q = True
-                t_out = t_old
-                active = True
-            elif active:
-                _dense_q(K, Q, fast)
-                have_q = True
-                root, code = _brentq(t_old, t, t_old, h, y_old, Q, c, tmp, fast)
-                if code != 0:
-                    return code
-                t_out = root
+            code, t_out, have_q = _step_event(direction, g, g_new, t_old, t, y_old, K, Q, c, tmp, fast)
+            if code < 0:
+                return code
+            active = code == 1
             i = ist[I_GRID]
             j = i
             while j < n_grid and grid[j] <= t_out:
