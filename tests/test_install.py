@@ -131,6 +131,44 @@ def test_init_fills_an_empty_folder(tmp_path):
     assert proc.returncode == 0, proc.stdout + proc.stderr
 
 
+@pytest.mark.parametrize("form", [".", "absolute"])
+def test_init_fills_the_current_folder_in_place(tmp_path, monkeypatch, capsys, form):
+    here = tmp_path / "my-hips"
+    here.mkdir()
+    inode = here.stat().st_ino
+    monkeypatch.chdir(here)
+    assert main(["init", "." if form == "." else str(here)]) == 0
+    out = capsys.readouterr().out
+    assert "next: snakemake -j2" in out
+    # the very folder the shell stands in, filled, not replaced by a renamed one
+    assert os.getcwd() == str(here) and here.stat().st_ino == inode
+    assert Path("Snakefile").is_file() and Path("config/config.yaml").read_bytes() == CONFIG.read_bytes()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["my-hips"]  # no staging folder left
+    # a second init in the now non-empty folder is refused and changes nothing
+    before = sorted(str(p) for p in here.rglob("*"))
+    assert main(["init", "."]) == 1
+    assert "is not empty (5 entries: .gitignore, README.md, Snakefile, ...)" in capsys.readouterr().err
+    assert sorted(str(p) for p in here.rglob("*")) == before
+
+
+def test_a_failed_init_in_an_empty_folder_removes_what_it_moved(tmp_path, monkeypatch):
+    (tmp_path / "proj").mkdir()
+    moves = []
+    real = Path.rename
+
+    def failing(self, target):
+        moves.append(self.name)
+        if len(moves) == 3:
+            raise OSError(28, "No space left on device")
+        return real(self, target)
+
+    monkeypatch.setattr(Path, "rename", failing)
+    with pytest.raises(project.ProjectError, match=r"cannot write the project folder '.*proj': No space left on device"):
+        project.init_project(tmp_path / "proj")
+    assert len(moves) == 3
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["proj"] and list((tmp_path / "proj").iterdir()) == []
+
+
 def test_a_failed_init_leaves_nothing(tmp_path, monkeypatch):
     calls = []
     real = Path.write_text

@@ -309,7 +309,8 @@ def _cmd_init(args):
         print(f"hipdyn: error: init: {exc}", file=sys.stderr)
         return 1
     print(f"{len(written)} files -> {args.dir}/ ({', '.join(str(p.relative_to(args.dir)) for p in written)})")
-    print(f"next: cd {args.dir} && snakemake -j2   (README.md there says more)")
+    here = os.path.abspath(args.dir) == os.path.abspath(os.curdir)
+    print(f"next: {'' if here else f'cd {args.dir} && '}snakemake -j2   (README.md there says more)")
     if kernel_installed() is False:
         print("the notebooks need the Jupyter kernel 'hipdyn', not installed here: "
               "python -m ipykernel install --sys-prefix --name hipdyn")

@@ -118,42 +118,55 @@ def project_files() -> dict[str, str]:
 def init_project(dest) -> list[Path]:
     """Write a project folder at ``dest`` (:func:`project_files`); returns the files written.
 
-    ``dest`` must not exist, or be an empty folder: nothing is ever overwritten.  The files
-    are written into a temporary folder beside ``dest`` and renamed into place at the end,
-    so a failure leaves no half-written project.
+    ``dest`` must not exist, or be an empty folder (``.`` and the current folder included):
+    nothing is ever overwritten.  The files are written into a temporary folder beside
+    ``dest``; a new ``dest`` is that folder renamed into place, an existing empty one stays
+    where it is (a shell standing in it keeps its folder) and receives the staged entries
+    one by one.  A failure removes the staging folder and whatever had been moved into
+    ``dest``, so it leaves no half-written project.
     """
     dest = Path(dest)
-    if dest.exists() or dest.is_symlink():
-        if not dest.is_dir():
+    target = Path(os.path.abspath(dest))  # '.' and 'a/..' have no name to stage beside
+    if target.exists() or target.is_symlink():
+        if not target.is_dir():
             raise ProjectError(f"{str(dest)!r} exists and is not a folder; give a new or empty folder")
-        entries = sorted(p.name for p in dest.iterdir())
+        entries = sorted(p.name for p in target.iterdir())
         if entries:
             shown = ", ".join(entries[:3]) + (", ..." if len(entries) > 3 else "")
             raise ProjectError(f"{str(dest)!r} is not empty ({len(entries)} entries: {shown}); "
                                "give a new or empty folder (nothing is overwritten)")
     files = project_files()
-    parent = dest.absolute().parent
+    parent = target.parent
     try:
         parent.mkdir(parents=True, exist_ok=True)
-        stage = Path(tempfile.mkdtemp(prefix=f".{dest.name}.hipdyn-init-", dir=parent))
+        stage = Path(tempfile.mkdtemp(prefix=f".{target.name or 'project'}.hipdyn-init-", dir=parent))
     except OSError as exc:
         raise ProjectError(f"cannot make the folder {str(dest)!r}: {exc.strerror or exc}") from None
+    moved: list[Path] = []
     try:
         for rel, text in files.items():
             path = stage / rel
             path.parent.mkdir(parents=True, exist_ok=True)
             path.write_text(text)
-        umask = os.umask(0)
-        os.umask(umask)
-        stage.chmod(0o777 & ~umask)  # mkdtemp makes 0700
-        if dest.is_dir():
-            dest.rmdir()  # empty (checked above); rmdir refuses if something appeared since
-        stage.rename(dest)
-    except OSError as exc:
+        if target.is_dir():
+            for entry in sorted(stage.iterdir()):
+                into = target / entry.name
+                if into.exists() or into.is_symlink():  # appeared since the check above
+                    raise FileExistsError(17, f"{entry.name!r} appeared in the folder meanwhile")
+                entry.rename(into)
+                moved.append(into)
+            stage.rmdir()
+        else:
+            umask = os.umask(0)
+            os.umask(umask)
+            stage.chmod(0o777 & ~umask)  # mkdtemp makes 0700
+            stage.rename(target)
+    except BaseException as exc:
+        for path in moved:
+            shutil.rmtree(path) if path.is_dir() and not path.is_symlink() else path.unlink(missing_ok=True)
         shutil.rmtree(stage, ignore_errors=True)
-        raise ProjectError(f"cannot write the project folder {str(dest)!r}: {exc.strerror or exc}") from None
-    except BaseException:
-        shutil.rmtree(stage, ignore_errors=True)
+        if isinstance(exc, OSError):
+            raise ProjectError(f"cannot write the project folder {str(dest)!r}: {exc.strerror or exc}") from None
         raise
     return [dest / rel for rel in files]
 
