@@ -414,3 +414,53 @@ def summary(ds: xr.Dataset) -> dict:
         "fit_ratio": ds["fit_ratio"].values.tolist(), "published": ds["ratio_published"].values.tolist(),
         "failed_runs": a["failed_runs"], "wall_time_s": a["wall_time_s"],
     }
+
+
+def _g(v, digits=3) -> str:
+    return "—" if not math.isfinite(v) else f"{v:.{digits}g}"
+
+
+def markdown_table(datasets: dict[str, xr.Dataset]) -> str:
+    """The results table of docs/calibration.md: per reading the fitted v0 and xi, the valley
+    (its extent, when it spans more than a decade), the residual RMS of the ratio, the six
+    ratios at the fit, the failed runs and the wall time; the published ratios last."""
+    first = next(iter(datasets.values()))
+    rows = first["row"].values.tolist()
+    head = ("| reading | v0 fit [m/s] | xi fit [s/m] | valley v0 [m/s] | valley xi [s/m] | RMS | "
+            + " | ".join(rows) + " | failed runs | wall [s] |")
+    lines = [head, "|" + "---|" * (9 + len(rows) - 2)]
+    for name, ds in datasets.items():
+        s = summary(ds)
+        xi_fit = _g(s["fit_xi"]) if ds.attrs["fit_xi"] else "unused"
+        if s["is_valley"]:
+            v_range = f"{_g(s['valley_v0'][0], 2)} – {_g(s['valley_v0'][1], 2)}"
+            x_range = f"{_g(s['valley_xi'][0], 2)} – {_g(s['valley_xi'][1], 2)}" if ds.attrs["fit_xi"] else "unused"
+        else:
+            v_range = x_range = "no valley"
+        ratios = " | ".join(f"{r:.4f}" for r in s["fit_ratio"])
+        runs = ds.sizes["v0"] * ds.sizes["xi"] * ds.sizes["row"]
+        lines.append(f"| {name} | {_g(s['fit_v0'])} | {xi_fit} | {v_range} | {x_range} | {s['fit_rms']:.2g} | {ratios} | "
+                     f"{s['failed_runs']} of {runs} | {s['wall_time_s']:.0f} |")
+    pub = " | ".join(f"{r:.4f}" for r in first["ratio_published"].values)
+    lines.append(f"| published (Table 2) | | | | | | {pub} | | |")
+    return "\n".join(lines)
+
+
+def profile_table(datasets: dict[str, xr.Dataset], axis: str) -> str:
+    """log10 of the misfit profile along ``axis`` (``"v0"``: minimum over xi at each v0;
+    ``"xi"``: minimum over v0 at each xi) per reading, one column per grid value."""
+    if axis not in ("v0", "xi"):
+        raise cal.CalibrationError(f"axis: {axis!r} must be 'v0' or 'xi'")
+    grids = [ds[axis].values for ds in datasets.values() if ds.sizes[axis] > 1]
+    if not grids:
+        return ""
+    grid = grids[0]
+    unit = "m/s" if axis == "v0" else "s/m"
+    lines = [f"| reading \\ {axis} [{unit}] | " + " | ".join(f"{v:.2g}" for v in grid) + " |",
+             "|---|" + "---|" * grid.size]
+    for name, ds in datasets.items():
+        if ds.sizes[axis] != grid.size or not np.allclose(ds[axis].values, grid):
+            continue
+        p = ds[f"profile_{axis}"].values
+        lines.append(f"| {name} | " + " | ".join("failed" if not np.isfinite(v) else f"{math.log10(v):.2f}" for v in p) + " |")
+    return "\n".join(lines)
