@@ -118,6 +118,17 @@ cases:
   # Fig. 12 (b, d): low friction
   fig12_low_friction:
     friction: {static_coefficient: 0.00015, dynamic_coefficient: 0.0001}
+  # Figs. 8d, 10 and 11 under the printed Eq. 13 (friction sees the spin R_j omega alone), shown
+  # in the report beside the corrected equations (docs/model.md, section 10)
+  fig08d_eq13_printed:
+    initial: {x_mm: 0.0489, y_mm: 0.01}
+    kinematics: {alpha_dot: printed}
+    solver: {engine: compiled}
+  fig11_eq13_printed:
+    geometry: {cup_radius_mm: 14.0}
+    initial: {x_mm: 0.0, y_mm: 0.0499}
+    kinematics: {alpha_dot: printed}
+    solver: {engine: compiled}
   # Table 2: initial gap 0.0001 mm, up to just past the first load peak
   table2_R14_c50:
     geometry: {cup_radius_mm: 14.0, radial_clearance_um: 50.0}
