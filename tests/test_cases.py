@@ -28,11 +28,41 @@ def folder(tmp_path_factory, cfg):
     return tmp
 
 
-def test_plain_concat_refuses_cases_with_different_event_counts(folder):
+def test_plain_concat_labels_the_cases_and_pads_the_event_logs(folder):
     parts = [xr.load_dataset(folder / f"{n}.nc") for n in CASES]
     assert len({p.sizes["event"] for p in parts}) > 1
-    with pytest.raises(ValueError):
-        xr.concat(parts, dim="case")
+    assert [str(p["case"].values) for p in parts] == list(CASES) and all(p["case"].ndim == 0 for p in parts)
+    ds = xr.concat(parts, dim="case", join="outer", combine_attrs="drop_conflicts")
+    assert list(ds.indexes["case"]) == list(CASES)
+    n = max(p.sizes["event"] for p in parts)
+    for name, one in zip(CASES, parts):
+        row = ds.sel(case=name)
+        k = one.sizes["event"]
+        assert np.array_equal(row["event_time"].values[:k], one["event_time"].values)
+        assert np.isnan(row["event_time"].values[k:]).all() and row.sizes["event"] == n
+        assert np.array_equal(row["p_max_dyn"].values, one["p_max_dyn"].values)
+    # drop_conflicts: what the cases share stays, what tells them apart does not
+    assert ds.attrs["Conventions"] == parts[0].attrs["Conventions"]
+    assert "case" not in ds.attrs and "case_config_sha256" not in ds.attrs
+
+
+def test_open_mfdataset_labels_the_cases(folder):
+    pytest.importorskip("dask")
+    files = [folder / f"{n}.nc" for n in CASES]
+    with xr.open_mfdataset(files, combine="nested", concat_dim="case", join="outer",
+                           combine_attrs="drop_conflicts") as ds:
+        assert list(ds.indexes["case"]) == list(CASES)
+        assert ds["p_max_dyn"].chunks is not None  # lazy, in dask chunks
+        ref = xr.load_dataset(folder / "fig08c.nc")
+        assert np.array_equal(ds["p_max_dyn"].sel(case="fig08c").values, ref["p_max_dyn"].values)
+        assert "case" not in ds.attrs and "engine" in ds.attrs  # every case ran the same engine
+
+
+def test_a_case_dataset_keeps_its_name_as_attribute_and_coordinate(folder):
+    one = xr.load_dataset(folder / "fig08a.nc")
+    assert one.attrs["case"] == str(one["case"].values) == "fig08a"
+    assert one["event"].values.tolist() == list(range(one.sizes["event"]))
+    assert "case" in one["p_max_dyn"].coords  # travels with any variable taken out of the dataset
 
 
 def test_open_cases_pads_and_counts_the_events(folder):

@@ -1,6 +1,8 @@
 """One case as an xarray Dataset (CF/ACDD attributes), written by :func:`write_netcdf`.
 
-Variables on the uniform output grid come from the solver's dense output; peak values
+The case's name is a scalar coordinate ``case`` (and the ``case`` global attribute), the
+event index a coordinate ``event``, so that ``xr.concat(datasets, dim="case")`` labels the
+cases and pads their event logs.  Variables on the uniform output grid come from the solver's dense output; peak values
 (``peak_*``, :mod:`hipdyn.analysis.peaks`) are taken over every accepted solver step, so a
 peak between two output samples is not missed.  The event log is stored along the
 ``event`` dimension.  The physics checks of :mod:`hipdyn.analysis.checks` run before the
@@ -102,6 +104,12 @@ def to_dataset(traj: Trajectory, analysis: dict | None = None, spectra: bool = T
         data_vars[name] = ("time", values, {"units": units, "long_name": long_name, **FLAGS.get(name, {})})
 
     ev = traj.events
+    # the case's name as a scalar coordinate: xr.concat(..., dim="case") and
+    # xr.open_mfdataset(..., concat_dim="case") label the cases by it; the event index as
+    # a coordinate: their outer join pads the shorter event logs with NaN
+    coords["case"] = ((), case.name, {"units": "1", "long_name": "hipdyn case"})
+    coords["event"] = ("event", np.arange(len(ev.t), dtype=np.int32),
+                       {"units": "1", "long_name": "index of the contact event in the case's event log"})
     data_vars["event_time"] = ("event", np.asarray(ev.t, float), {"units": "s", "long_name": "time of the contact event"})
     data_vars["event_kind"] = (
         "event",

@@ -1,9 +1,11 @@
 """Several case datasets as one, along a new ``case`` dimension (:func:`open_cases`).
 
-``xr.concat`` alone refuses case datasets: each has its own number of contact events on
-dimension ``event``.  :func:`open_cases` pads the event log of every case to the longest one
-(``event_kind`` 0, the other ``event_*`` NaN past a case's events) and records the count in
-``n_events``; the time series are joined on ``time`` (by default the union of the time
+Each case dataset carries its name as a scalar coordinate ``case`` and its event index as
+the coordinate ``event``, so ``xr.concat(datasets, dim="case", join="outer")`` labels the cases
+and pads the event logs with NaN (``event_kind`` then as floats), keeping the first dataset's
+global attributes unless given ``combine_attrs="drop_conflicts"``.  :func:`open_cases` pads
+the event log of every case to the longest one (``event_kind`` 0, the other ``event_*`` NaN
+past a case's events), records the count in ``n_events``; the time series are joined on ``time`` (by default the union of the time
 grids, NaN where a case has no sample, ``in_contact`` then as floats).  The attributes common to all the cases stay global
 attributes; those that tell the cases apart (configuration, its fingerprint, engine, wall
 time, physics checks, ...) become variables along ``case``.
@@ -72,7 +74,8 @@ def _load(key: str, item) -> xr.Dataset:
     if "case" not in ds.attrs or "event_kind" not in ds:
         raise ValueError(f"paths_or_folder[{key!r}]: {item if isinstance(item, xr.Dataset) else str(item)!r} "
                          "is not a hipdyn case dataset (no case attribute or event log)")
-    return ds
+    # the scalar ``case`` and the ``event`` index are made anew for the whole along ``case``
+    return ds.drop_vars([c for c in ("case", "event") if c in ds.coords])
 
 
 def _pad_events(ds: xr.Dataset, n: int) -> xr.Dataset:
@@ -90,6 +93,9 @@ def _pad_events(ds: xr.Dataset, n: int) -> xr.Dataset:
             attrs["flag_values"] = np.array([NO_EVENT, *attrs["flag_values"]], dtype=var.dtype)
             attrs["flag_meanings"] = "none " + attrs["flag_meanings"]
         out[name] = ("event", values, attrs)
+    out.coords["event"] = ("event", np.arange(n, dtype=np.int32),
+                           {"units": "1", "long_name": "index of the contact event in the case's event log",
+                            "coverage_content_type": "coordinate"})
     out["n_events"] = ((), np.int32(k), {"units": "1", "long_name": "number of contact events of the case "
                                                                      "(event_* past it: padding)"})
     return out

@@ -30,13 +30,14 @@ def encoding_for(ds: xr.Dataset) -> dict:
     A coordinate of text labels (``gait_phase``, ``case``, ``variant``) is stored as
     ``char name(name, stringN)``: CF 1.10 allows no ``string name(name)`` coordinate
     variable (coordinate variables are numeric), and xarray reads the character array back
-    as the same text coordinate, index included."""
+    as the same text coordinate, index included.  A scalar text coordinate (a case
+    dataset's ``case``) is a character array the same way."""
     enc = {}
     for name, var in ds.variables.items():
         e = dict(COMPRESSION) if "time" in var.dims else {}
         if name in ds.coords and var.dtype.kind == "f":
             e["_FillValue"] = None
-        if name in ds.coords and var.dtype.kind in "OU" and var.ndim == 1:
+        if name in ds.coords and var.dtype.kind in "OU" and var.ndim <= 1:
             e["dtype"] = "S1"
         if e:
             enc[name] = e
