@@ -1,7 +1,8 @@
 # hipdyn configuration: every case of Askari et al., Tribology International 69 (2014),
 # doi 10.1016/j.triboint.2013.09.006.  The unit of every quantity is in its key name;
-# the schema (src/hipdyn/config/config.schema.yaml) describes every key.  A case is
-# `defaults` deep-merged with the case's own entries (config/README.md).
+# the schema (`hipdyn path config.schema.yaml` prints where it is) describes every key.  A case is
+# `defaults` deep-merged with the case's own entries (config/README.md).  The docs/*.md and
+# benchmarks/RESULTS.md named below are installed with hipdyn: `hipdyn path docs/model.md`.
 
 defaults:
   model: planar                    # the article's planar model; spatial: the 3-D model (target spatial)

@@ -21,7 +21,8 @@ from helpers import BIN, CONFIG, ROOT, planned
 #: what the wheel must hold under hipdyn/pipeline/: every tracked file of these places
 PIPELINE_PLACES = ["Snakefile", "workflow", "notebooks", "config", "profiles"]
 #: what a build from a checkout reads
-BUILD_INPUTS = ["pyproject.toml", "README.md", "LICENSE", "src", *PIPELINE_PLACES]
+BUILD_INPUTS = ["pyproject.toml", "README.md", "LICENSE", "src", *PIPELINE_PLACES,
+                "docs", "benchmarks/RESULTS.md", "tests/data/config-small.yaml"]
 
 
 def tracked_pipeline_files() -> list[str]:
@@ -40,6 +41,7 @@ def wheel(tmp_path_factory) -> Path:
     ignore = shutil.ignore_patterns("__pycache__", "*.egg-info", ".ipynb_checkpoints")
     for name in BUILD_INPUTS:
         path = ROOT / name
+        (src / name).parent.mkdir(parents=True, exist_ok=True)
         if path.is_dir():
             shutil.copytree(path, src / name, symlinks=True, ignore=ignore)
         else:
@@ -104,6 +106,44 @@ def test_init_from_the_installed_package_plans_the_article_with_the_installed_wo
     assert str(installed / "hipdyn" / "pipeline" / "notebooks" / "fig09.ipynb") in out
     assert str(ROOT / "notebooks") not in out
     assert not (proj / "results").exists()
+
+
+def test_the_installed_package_holds_what_the_configuration_points_to(installed, tmp_path):
+    env = _env(installed)
+    for rel, src in [("docs/model.md", "docs/model.md"), ("docs/claims.md", "docs/claims.md"),
+                     ("docs/spatial.md", "docs/spatial.md"), ("benchmarks/RESULTS.md", "benchmarks/RESULTS.md"),
+                     ("tests/data/config-small.yaml", "tests/data/config-small.yaml"),
+                     ("config.schema.yaml", "src/hipdyn/config/config.schema.yaml")]:
+        proc = subprocess.run([sys.executable, "-m", "hipdyn", "path", rel], env=env, capture_output=True, text=True,
+                              cwd=tmp_path)
+        assert proc.returncode == 0, proc.stderr
+        where = Path(proc.stdout.strip())
+        assert str(where).startswith(str(installed)) and where.read_bytes() == (ROOT / src).read_bytes(), rel
+    proc = subprocess.run([sys.executable, "-m", "hipdyn", "path", "docs/nope.md"], env=env, capture_output=True,
+                          text=True, cwd=tmp_path)
+    assert proc.returncode == 1 and proc.stderr.startswith("hipdyn: error: path: 'docs/nope.md' is not a file")
+    # the files a project gets name no file of a checkout but through `hipdyn path`
+    for rel in ("config/README.md", "config/config.yaml"):
+        text = (installed / "hipdyn" / "pipeline" / rel).read_text()
+        assert "src/hipdyn/config/config.schema.yaml" not in text.replace("in a checkout, `src/hipdyn/config/", "")
+        assert "hipdyn path" in text, rel
+
+
+def test_the_project_readme_says_how_to_build_and_install_the_wheel(tmp_path):
+    text = project.project_files()["README.md"]
+    assert "pip wheel --no-deps -w dist ." in text
+    assert f"pip install 'dist/hipdyn-{__version__}-py3-none-any.whl[pipeline,compiled]'" in text
+    assert "pip install 'hipdyn[" not in text
+
+
+def test_a_command_outside_a_project_says_none_is_here(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    for argv in (["list"], ["run", "fig08a"], ["table2"]):
+        assert main(argv) == 2
+        err = capsys.readouterr().err.splitlines()
+        assert err == [f"hipdyn: error: no configuration here (config/config.yaml not in {tmp_path}): run in a "
+                       "project folder (hipdyn init DIR writes one) or give --config FILE"], argv
+    assert main(["list", "--config", str(CONFIG)]) == 0
 
 
 def test_init_refuses_a_folder_that_is_not_empty(tmp_path, capsys):

@@ -372,6 +372,27 @@ def _os_error_line(exc: OSError) -> str:
     return f"{paths}: {reason}" if paths else reason
 
 
+def _no_configuration_here(args) -> bool:
+    """A command that reads the default configuration, run outside a project folder: says so
+    in one line (status 2) instead of a missing file's error."""
+    if getattr(args, "config", None) != DEFAULT_CONFIG or os.path.exists(DEFAULT_CONFIG):
+        return False
+    print(f"hipdyn: error: no configuration here ({DEFAULT_CONFIG} not in {os.getcwd()}): run in a project "
+          "folder (hipdyn init DIR writes one) or give --config FILE", file=sys.stderr)
+    return True
+
+
+def _cmd_path(args):
+    from .project import ProjectError, installed_file
+
+    try:
+        print(installed_file(args.file))
+    except ProjectError as exc:
+        print(f"hipdyn: error: path: {exc}", file=sys.stderr)
+        return 1
+    return 0
+
+
 def build_parser():
     p = argparse.ArgumentParser(
         prog="hipdyn", description="Dynamics of artificial hip joints (Askari et al. 2014). "
@@ -388,6 +409,13 @@ def build_parser():
     pn.add_argument("dir", metavar="DIR", help="the folder to write; it must not exist or be empty "
                                                "(nothing is overwritten)")
     pn.set_defaults(func=_cmd_init)
+    pp = sub.add_parser("path", help="print where the installed copy of a file of hipdyn is (docs, schema, ...)",
+                        description="Print the path of the installed copy of FILE: docs/model.md, docs/claims.md, "
+                                    "docs/spatial.md, benchmarks/RESULTS.md, config.schema.yaml (every key of the "
+                                    "configuration), tests/data/config-small.yaml, notebooks/fig10.ipynb, ...; without FILE, "
+                                    "the folder of the installed pipeline.")
+    pp.add_argument("file", metavar="FILE", nargs="?", default="", help="a file of the installed pipeline folder")
+    pp.set_defaults(func=_cmd_path)
     pl = sub.add_parser("list", help="list the cases of a configuration")
     pl.add_argument("--config", default=DEFAULT_CONFIG, help=CONFIG_HELP)
     pl.add_argument("--study", help="list the points of this study instead")
@@ -708,6 +736,8 @@ def _cmd_spatial_figure(args):
 
 def main(argv=None):
     args = build_parser().parse_args(argv)
+    if _no_configuration_here(args):
+        return 2
     try:
         return args.func(args)
     except ConfigError as exc:

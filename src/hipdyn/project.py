@@ -61,10 +61,13 @@ doi:10.1016/j.triboint.2013.09.006, on the cases of `config/config.yaml`.
 Once per environment (the pipeline's tools, the notebooks' Jupyter kernel, numba's cache):
 
 ```sh
-pip install 'hipdyn[pipeline,compiled]'
+pip wheel --no-deps -w dist .                                     # in a checkout of hipdyn: builds dist/hipdyn-{version}-py3-none-any.whl
+pip install 'dist/hipdyn-{version}-py3-none-any.whl[pipeline,compiled]'
 python -m ipykernel install --sys-prefix --name hipdyn
 hipdyn jit
 ```
+
+(hipdyn is not on the package index: the wheel is built from its source.)
 
 Then, in this folder:
 
@@ -77,7 +80,9 @@ hipdyn list                   # the cases of config/config.yaml
 
 `config/config.yaml` is the article's configuration: edit it, or add your own cases under
 `cases:` (each lists only what it changes from `defaults:`) and name them in `figures:`.
-`config/README.md` describes every key. A copy elsewhere runs with
+`config/README.md` says how the keys fit together; `hipdyn path config.schema.yaml` prints
+where the schema that describes every key is, `hipdyn path docs/model.md` the model's
+description (and so for `docs/claims.md`, `docs/spatial.md`, `benchmarks/RESULTS.md`). A copy elsewhere runs with
 `snakemake -j2 --configfile my.yaml` (put the targets before `--configfile`); a wrong key
 stops the run before any job with one line naming it.
 
@@ -102,6 +107,21 @@ def snakefile() -> Path:
     if not path.is_file():
         raise ProjectError(f"{str(path)!r} does not exist: this hipdyn installation has no pipeline "
                            f"(reinstall hipdyn {__version__})")
+    return path
+
+
+#: where ``hipdyn path`` finds a file that is not in the pipeline folder
+PACKAGE_FILES = {"config.schema.yaml": Path(__file__).resolve().parent / "config" / "config.schema.yaml"}
+
+
+def installed_file(rel: str = "") -> Path:
+    """The installed copy of ``rel``: a file of the pipeline folder (``docs/model.md``,
+    ``benchmarks/RESULTS.md``, ``notebooks/fig10.ipynb``, ...) or of :data:`PACKAGE_FILES`;
+    the pipeline folder itself for ``""``."""
+    path = PACKAGE_FILES.get(rel, PIPELINE / rel)
+    if not path.exists() or ".." in Path(rel).parts:
+        raise ProjectError(f"{rel!r} is not a file of this hipdyn installation ({str(PIPELINE)!r}; "
+                           f"for example docs/model.md, config.schema.yaml)")
     return path
 
 
