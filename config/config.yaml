@@ -202,49 +202,73 @@ studies:
     keep_timeseries: true
     overrides: {solver: {engine: compiled}}
     variants: &model_variants
-      default: {}
+      default: &reading_default {}
       printed_damping: {contact: {damping_law: printed}}          # Eq. 17 as printed
       hunt_crossley: {contact: {damping_law: hunt_crossley}}
       flores: {contact: {damping_law: flores}}
       gonthier: {contact: {damping_law: gonthier}}
       vimp_first_impact: {contact: {impact_velocity: first_impact}}
       stiffness_printed: {contact: {stiffness_law: printed}}      # Eq. 16 as printed
-      friction_sign_twice: {friction: {sign: twice}}              # Eq. 19 as printed
+      friction_sign_twice: &reading_sign_twice {friction: {sign: twice}}   # Eq. 19 as printed
       friction_moment_only: {friction: {acts_on: moment_only}}
-      coulomb_tanh: {friction: {law: coulomb_tanh}}
-      spin_minus: {kinematics: {spin_sign: -1}}                   # Eq. 7, the other sign
+      coulomb_tanh: &reading_coulomb {friction: {law: coulomb_tanh}}
+      spin_minus: &reading_spin_minus {kinematics: {spin_sign: -1}}       # Eq. 7, the other sign
+      alpha_dot_printed: &reading_alpha_dot {kinematics: {alpha_dot: printed}}   # Eq. 13 as printed
       motion_printed: {equations: {motion: printed}}              # Eq. 10 as printed
       moment_minus: {equations: {moment_friction_sign: -1}}       # Eqs. 1/29, the other sign
-  model_variants_v0_xi:
+  # The unstated Stribeck v0 and xi, log-spaced (v0 half a decade apart, xi two thirds of one),
+  # under each reading that changes v_t (Eqs. 7, 13) or mu (Eq. 19, the law), on the cases of
+  # the vibration claims C5, C8, C9 and C10.  The printed Eq. 20 (friction.law:
+  # stribeck_printed) is not among them: it spends the step budget before 0.03 s.
+  friction_unstated_readings:
     description: >-
-      every reading of model_variants with its own sweep of the unstated Stribeck v0 and xi, on
-      the cases of the vibration claims C5, C8, C9 and C10 (fig08a, fig08d, fig11)
+      v0 (1e-4 to 1e-1 m/s) x xi (0.1 to 1000 s/m), 7 x 7 log-spaced, under the readings that
+      change v_t or mu (default, Eq. 13 as printed, the spin sign of Eq. 7 reversed, the sign of
+      Eq. 19 twice) on fig08a, fig08d and fig11: 588 points
     cases: [fig08a, fig08d, fig11]
     overrides: {solver: {engine: compiled}}
-    variants: *model_variants
+    variants:
+      default: *reading_default
+      alpha_dot_printed: *reading_alpha_dot
+      spin_minus: *reading_spin_minus
+      friction_sign_twice: *reading_sign_twice
     parameters:
-      friction.stribeck_velocity_m_per_s: [3.0e-4, 1.0e-3, 3.0e-3]
-      friction.decay_s_per_m: [30.0, 100.0, 300.0]
-  # v0 and xi under the readings of Eqs. 10 and 19 and of friction on the moment only, the
-  # readings whose friction-induced vibration of case d is largest (model_variants): does
-  # another v0/xi make the vibration the article describes?
-  friction_unstated_sign_twice:
-    description: v0 and xi, with the friction sign of Eq. 19 applied twice as printed, on case d (Fig. 8d)
-    base: fig08d
-    overrides: {solver: {engine: compiled}, friction: {sign: twice}}
-    parameters: &v0_xi
-      friction.stribeck_velocity_m_per_s: [3.0e-4, 1.0e-3, 3.0e-3]
-      friction.decay_s_per_m: [30.0, 100.0, 300.0]
-  friction_unstated_moment_only:
-    description: v0 and xi, with friction acting on the moment only, on case d (Fig. 8d)
-    base: fig08d
-    overrides: {solver: {engine: compiled}, friction: {acts_on: moment_only}}
-    parameters: *v0_xi
-  friction_unstated_motion_printed:
-    description: v0 and xi, with Eq. 10 as printed (no division by m), on case d (Fig. 8d)
-    base: fig08d
-    overrides: {solver: {engine: compiled}, equations: {motion: printed}}
-    parameters: *v0_xi
+      friction.stribeck_velocity_m_per_s: [1.0e-4, 3.162e-4, 1.0e-3, 3.162e-3, 1.0e-2, 3.162e-2, 1.0e-1]
+      friction.decay_s_per_m: [0.1, 0.4642, 2.154, 10.0, 46.42, 215.4, 1000.0]
+  # the Coulomb law (tanh over v0) has no xi: v0 alone
+  friction_unstated_coulomb:
+    description: >-
+      v0 (1e-4 to 1e-1 m/s, 7 log-spaced values) under the Coulomb law regularised over v0,
+      which has no xi, on fig08a, fig08d and fig11: 21 points
+    cases: [fig08a, fig08d, fig11]
+    overrides: {solver: {engine: compiled}}
+    variants:
+      coulomb_tanh: *reading_coulomb
+    parameters:
+      friction.stribeck_velocity_m_per_s: [1.0e-4, 3.162e-4, 1.0e-3, 3.162e-3, 1.0e-2, 3.162e-2, 1.0e-1]
+  # Ensembles: each case run from initial positions moved by eps |r0| in evenly spaced
+  # directions (hipdyn.config.studies.EnsembleStudy); the spread over the members is how much
+  # of a number the last digits of the initial state decide
+  ensemble_table2:
+    description: >-
+      Table 2's P_dyn/P_qs and every summary of its six cases over the span 0-0.12 s, 4 members
+      at each of eps = 1e-15, 1e-12, 1e-9: 72 points
+    cases: [table2_R14_c50, table2_R16_c50, table2_R20_c30, fig08a, table2_R20_c100, table2_R25_c50]
+    overrides: {solver: {engine: compiled}, time: {end_s: 0.12}}
+    ensemble:
+      members: 4
+      perturbation: {initial_position_relative: [1.0e-15, 1.0e-12, 1.0e-9]}
+  ensemble_readings:
+    description: >-
+      the claims C1-C12 and every summary of the cases of Figs. 8-12 under every reading of
+      model_variants at the default v0 and xi, 4 members at each of eps = 1e-12, 1e-9: 672
+      points
+    cases: [fig08a, fig08b, fig08c, fig08d, fig11, fig12_low_friction]
+    overrides: {solver: {engine: compiled}}
+    variants: *model_variants
+    ensemble:
+      members: 4
+      perturbation: {initial_position_relative: [1.0e-12, 1.0e-9]}
   convergence:
     description: solver tolerance and maximum contact step, up to the article's 1e-8 / 1e-7 s, over the first load peak
     base: fig08a

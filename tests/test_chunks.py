@@ -219,9 +219,11 @@ def test_a_10000_point_study_plans_in_chunks_and_groups(tmp_path):
     assert (proc.stdout + proc.stderr).count("Group job study_chunks") == 20
 
 
-def test_a_failing_point_is_named_by_the_study_and_its_values(tmp_path, config_data, capsys):
-    """`hipdyn chunk`: one line naming studies.NAME, the point and the values the user wrote;
-    exit 1; the items finished before it keep their summaries."""
+def test_a_failing_point_is_kept_with_its_reason(tmp_path, config_data, capsys):
+    """`hipdyn chunk` with a point whose simulation fails (the penetration bound): the chunk
+    completes (exit 0), its log names studies.NAME, the point and the values the user wrote,
+    and `hipdyn study` keeps the point in the dataset: NaN summaries and the reason in
+    `failure`, the other point summarized as usual."""
     from hipdyn import cli
 
     d = copy.deepcopy(config_data)
@@ -230,12 +232,38 @@ def test_a_failing_point_is_named_by_the_study_and_its_values(tmp_path, config_d
     config = tmp_path / "c.yaml"
     config.write_text(yaml.safe_dump(d, sort_keys=False))
     rc = cli.main(["chunk", "g", "chunk-000", "--config", str(config), "--summaries", str(tmp_path / "s"),
-                   "--out", str(tmp_path / "chunk.json"), "--quiet"])
-    err = capsys.readouterr().err.strip()
-    assert rc == 1 and "\n" not in err
-    assert err.startswith("hipdyn: error: studies.g, point g-001 (solver.max_penetration_fraction = 1e-06): ")
-    assert "penetration" in err
-    assert (tmp_path / "s" / "g-000.json").exists() and not (tmp_path / "chunk.json").exists()
+                   "--out", str(tmp_path / "chunks" / "chunk-000.json")])
+    out = capsys.readouterr().out
+    assert rc == 0
+    assert "studies.g, point g-001 (solver.max_penetration_fraction = 1e-06): failed: case 'g-001' failed at t = " in out
+    assert json.loads((tmp_path / "s" / "g-001.json").read_text())["failures"]["g-001"].startswith("case 'g-001' failed")
+    rc = cli.main(["study", "g", "--config", str(config), "--chunks", str(tmp_path / "chunks"),
+                   "--out", str(tmp_path / "g.nc")])
+    assert rc == 0
+    ds = xr.load_dataset(tmp_path / "g.nc")
+    assert ds.sizes["solver__max_penetration_fraction"] == 2
+    failure = ds["failure"].values
+    assert failure[0] == "" and "penetration" in failure[1] and "solver.max_penetration_fraction = 1e-06" in failure[1]
+    assert np.isfinite(ds["max_p_max"].values[0]) and np.isnan(ds["max_p_max"].values[1])
+
+
+def test_failing_points_of_a_variant_are_kept_with_their_reason(tmp_path, config_data):
+    """A variants study whose second variant fails in every case: its points have NaN
+    summaries, NaN P_dyn/P_qs and their reasons; the first variant is summarized as usual,
+    and a rerun reuses both items (a failed point has no dataset to look for)."""
+    d = copy.deepcopy(config_data)
+    d["studies"] = {"mv": {**VARIANTS, "keep_timeseries": True,
+                           "variants": {"default": {}, "tight": {"solver": {"max_penetration_fraction": 1.0e-6}}}}}
+    cfg = Config(d)
+    ds = gather_variants(cfg.studies["mv"], _run_all_chunks(cfg, "mv", tmp_path), cfg.table2_rows, probe_time=0.001)
+    failure = ds["failure"]
+    assert np.all(failure.sel(variant="default").values == "")
+    assert np.all(np.char.find(failure.sel(variant="tight").values.astype(str), "penetration") >= 0)
+    assert np.all(np.isnan(ds["max_p_max"].sel(variant="tight").values))
+    assert np.all(np.isfinite(ds["max_p_max"].sel(variant="default").values))
+    assert np.isnan(ds["p_dyn_over_p_qs"].sel(variant="tight", table2_row="fig08a").item())
+    assert not (tmp_path / "mv-tight-fig08a.nc").exists() and (tmp_path / "mv-default-fig08a.nc").exists()
+    assert run_chunk(cfg, "mv", 0, tmp_path / "summaries", tmp_path / "again.json", cases_dir=tmp_path)["reused"] == 2
 
 
 def test_a_study_without_its_own_notebook_is_drawn_by_the_generic_one(tmp_path):

@@ -240,3 +240,149 @@ def test_variant_study_with_a_sweep_gathers_on_every_axis(config_data):
     b = ds["mean_p_max"].sel(variant="twice").values
     assert np.all(np.isfinite(a)) and np.all(np.isfinite(b)) and not np.array_equal(a, b)
     assert set(np.unique(ds["claim_verdict"].values)) <= {"not evaluated", "supported", "partly supported", "contradicted"}
+
+
+# ---------------------------------------------------------------------------------------
+# ensembles
+# ---------------------------------------------------------------------------------------
+ENSEMBLE = {"cases": ["fig08a", "fig08d"], "ensemble": {"members": 3, "perturbation": {"initial_position_relative": [1.0e-9]}}}
+
+
+def test_ensemble_points_are_every_member_of_every_case_with_its_stated_perturbation(config_data):
+    """Member j of N starts at r0 + eps |r0| (cos 2 pi j / N, sin 2 pi j / N); everything
+    else is the case's; an item is one member's cases."""
+    d = copy.deepcopy(config_data)
+    d["studies"] = {"en": {**ENSEMBLE, "variants": {"default": {}, "twice": {"friction": {"sign": "twice"}}}}}
+    cfg = Config(d)
+    st, scfg = cfg.studies["en"], cfg.study_config("en")
+    assert st.kind == "ensemble" and len(scfg.case_names) == 2 * 1 * 3 * 2
+    assert st.items()[1] == ("en-default-e0-m001", ["en-default-e0-m001-fig08a", "en-default-e0-m001-fig08d"])
+    for j in range(3):
+        x0, y0 = 0.0489e-3, 0.01e-3  # fig08d
+        x, y, vx, vy = scfg.case(f"en-twice-e0-m{j:03d}-fig08d").initial_state
+        shift = 1.0e-9 * math.hypot(x0, y0)
+        phi = 2 * math.pi * j / 3
+        assert x == pytest.approx(x0 + shift * math.cos(phi), rel=0, abs=1e-20)  # mm -> m rounding; the shift is 5e-14 m
+        assert y == pytest.approx(y0 + shift * math.sin(phi), rel=0, abs=1e-20)  # mm -> m rounding; the shift is 5e-14 m
+        assert math.hypot(x - x0, y - y0) == pytest.approx(shift, rel=1e-6) and vx == vy == 0.0
+    assert scfg.case("en-twice-e0-m002-fig08a").friction.sign == "twice"
+
+
+@pytest.mark.parametrize(
+    "ensemble, match",
+    [
+        ({"members": 0, "perturbation": {"initial_position_relative": [1e-9]}}, r"^studies\.en\.ensemble\.members: 0 must be a whole number from 1 to 1000$"),
+        ({"members": 2.5, "perturbation": {"initial_position_relative": [1e-9]}}, r"^studies\.en\.ensemble\.members: 2\.5 must be"),
+        ({"members": 2, "seed": 1, "perturbation": {"initial_position_relative": [1e-9]}}, r"^studies\.en\.ensemble\.seed: unknown key \(value 1\)"),
+        ({"members": 2, "perturbation": {"initial_velocity_relative": [1e-9]}}, r"^studies\.en\.ensemble\.perturbation\.initial_velocity_relative: unknown key"),
+        ({"members": 2, "perturbation": {"initial_position_relative": [0.0]}},
+         r"^studies\.en\.ensemble\.perturbation\.initial_position_relative: 0\.0 must be a number between 0 and 1"),
+        ({"members": 2, "perturbation": {"initial_position_relative": [1e-9, 1e-9]}}, r"initial_position_relative: \[1e-09, 1e-09\] has repeated values"),
+        ({"members": 2, "perturbation": {"initial_position_relative": "1e-9"}}, r"initial_position_relative: '1e-9' must be a non-empty list"),
+        ({"members": 2}, r"^studies\.en\.ensemble\.perturbation: None must be a mapping"),
+        ([2], r"^studies\.en\.ensemble: \[2\] must be a mapping"),
+        # a member outside the clearance is refused by the case checks, named by the ensemble key
+        ({"members": 2, "perturbation": {"initial_position_relative": [0.5]}},
+         r"^studies\.en: point en-default-e0-m000-fig08a \(variant = default, initial_position_relative = 0\.5, member = 0, "
+         r"case = fig08a\): studies\.en\.ensemble\.perturbation\.initial_position_relative: "),
+    ],
+)
+def test_bad_ensemble_refused_in_one_line(config_data, ensemble, match):
+    d = copy.deepcopy(config_data)
+    d["studies"] = {"en": {**ENSEMBLE, "ensemble": ensemble}}
+    with pytest.raises(ConfigError, match=match) as err:
+        Config(d)
+    assert "\n" not in str(err.value)
+
+
+def test_ensemble_refuses_a_case_at_the_cup_centre(config_data):
+    d = copy.deepcopy(config_data)
+    d["cases"]["centre"] = {"initial": {"x_mm": 0.0, "y_mm": 0.0}}
+    d["studies"] = {"en": {**ENSEMBLE, "cases": ["centre"]}}
+    with pytest.raises(ConfigError, match=r"^studies\.en: point en-default-e0-m000-centre: the initial position of case "
+                                          r"centre is the cup centre \(0, 0\)"):
+        Config(d).study_config("en")
+
+
+def test_member_spread_of_made_up_values():
+    """min, max, mean, std (ddof 0) and count over the members, leaving out NaN members."""
+    from hipdyn.analysis.studies import SPREAD_STATISTICS, member_spread
+
+    values = np.array([[1.0, 2.0, 4.0, 5.0], [3.0, np.nan, 3.0, np.nan], [np.nan] * 4])
+    out = member_spread(values, axis=1)
+    assert out.shape == (3, len(SPREAD_STATISTICS)) and SPREAD_STATISTICS == ("min", "max", "mean", "std", "count")
+    np.testing.assert_array_equal(out[0], [1.0, 5.0, 3.0, math.sqrt(2.5), 4.0])
+    np.testing.assert_array_equal(out[1], [3.0, 3.0, 3.0, 0.0, 2.0])
+    assert np.all(np.isnan(out[2, :4])) and out[2, 4] == 0.0
+
+
+def test_ensemble_gather_of_made_up_member_summaries(config_data):
+    """gather_ensemble puts made-up member summaries on (variant, eps, member, case) and
+    their spread on (variant, eps, case, statistic); claims and P_dyn/P_qs likewise; a failed
+    member is NaN with its reason and left out of the spread."""
+    from hipdyn.analysis.studies import SUMMARY, gather_ensemble
+
+    d = copy.deepcopy(config_data)
+    d["studies"] = {"en": {"cases": ["fig08a", "table2_R14_c50"],
+                           "ensemble": {"members": 3, "perturbation": {"initial_position_relative": [1e-12, 1e-9]}}}}
+    cfg = Config(d)
+    st = cfg.studies["en"]
+    summaries = {}
+    for item, points in st.items():
+        k, j = int(item.split("-e")[1][0]), int(item.split("-m")[1])
+        value = 10.0 * k + j  # member j at perturbation k; the second case twice that
+        pts = {p: {name: value * (1 + c) for name in SUMMARY} for c, p in enumerate(points)}
+        failures = {}
+        if (k, j) == (1, 2):
+            failures = {points[1]: "case failed at t = 0.05 s: step budget exceeded"}
+            pts[points[1]] = {name: math.nan for name in SUMMARY}
+        summaries[item] = {"points": pts, "failures": failures,
+                           "claims": [{"id": "C1", "verdict": "supported" if j else "contradicted", "value": 0.5 * j,
+                                       "value_text": ""}],
+                           "p_dyn_over_p_qs": {"fig08a": 0.99 + 0.001 * j, "table2_R14_c50": math.nan if failures else 0.98}}
+    ds = gather_ensemble(st, summaries, cfg.table2_rows, 0.11)
+    assert ds["max_p_max"].dims == ("variant", "initial_position_relative", "member", "case")
+    assert ds["max_p_max_spread"].dims == ("variant", "initial_position_relative", "case", "statistic")
+    s = ds["mean_abs_moment_spread"].sel(variant="default")
+    np.testing.assert_allclose(s.sel(initial_position_relative=1e-12, case="fig08a").values,
+                               [0.0, 2.0, 1.0, math.sqrt(2 / 3), 3.0], rtol=1e-15)
+    np.testing.assert_allclose(s.sel(initial_position_relative=1e-9, case="table2_R14_c50").values,
+                               [20.0, 22.0, 21.0, 1.0, 2.0], rtol=1e-15)
+    assert ds["failure"].sel(initial_position_relative=1e-9, member=2, case="table2_R14_c50").item().startswith("case failed")
+    assert (ds["failure"].values != "").sum() == 1
+    c1 = ds["claim_value_spread"].sel(variant="default", initial_position_relative=1e-12, claim="C1")
+    np.testing.assert_allclose(c1.values, [0.0, 1.0, 0.5, math.sqrt(1 / 6), 3.0], rtol=1e-15)
+    assert ds["claim_verdict_counts"].sel(initial_position_relative=1e-12, claim="C1").item() == "supported 2, contradicted 1"
+    r = ds["p_dyn_over_p_qs_spread"].sel(variant="default", initial_position_relative=1e-9)
+    np.testing.assert_allclose(r.sel(table2_row="fig08a").values[[0, 1, 4]], [0.99, 0.992, 3.0], rtol=1e-15)
+    assert r.sel(table2_row="table2_R14_c50", statistic="count").item() == 2.0
+
+
+def test_ensemble_spread_of_a_smooth_case_is_round_off(tmp_path, config_data):
+    """No friction, a short span: the members, started eps = 1e-15 apart (relative), differ
+    only by round-off. Every summary's relative range over the members stays below 1e-9, a
+    thousandth of the solver's relative tolerance (1e-6); the members do start apart."""
+    from hipdyn.analysis.studies import SUMMARY, gather_ensemble
+    from hipdyn.io.chunks import read_chunks, run_chunk
+
+    d = copy.deepcopy(config_data)
+    d["studies"] = {"en": {"cases": ["fig08a", "fig08d"],
+                           "overrides": {"solver": {"engine": "compiled"}, "time": {"end_s": 0.005},
+                                         "friction": {"static_coefficient": 0.0, "dynamic_coefficient": 0.0}},
+                           "ensemble": {"members": 3, "perturbation": {"initial_position_relative": [1.0e-15]}}}}
+    cfg = Config(d)
+    st, scfg = cfg.studies["en"], cfg.study_config("en")
+    starts = {scfg.case(p).initial_state[:2] for p in scfg.case_names if p.endswith("fig08d")}
+    assert len(starts) == 3
+    names = st.chunk_names()
+    for k, n in enumerate(names):
+        run_chunk(cfg, "en", k, tmp_path / "s", tmp_path / f"{n}.json", cases_dir=tmp_path)
+    ds = gather_ensemble(st, read_chunks(cfg, "en", [tmp_path / f"{n}.json" for n in names]), cfg.table2_rows, 0.001)
+    assert np.all(ds["failure"].values == "")
+    for name in SUMMARY:
+        s = ds[f"{name}_spread"]
+        lo, hi = s.sel(statistic="min").values, s.sel(statistic="max").values
+        finite = np.isfinite(lo)
+        assert np.all(np.isnan(hi[~finite])), name  # undefined (time_to_settle) in every member alike
+        scale = np.maximum(np.abs(lo[finite]), np.abs(hi[finite]))
+        assert np.all(hi[finite] - lo[finite] <= 1e-9 * np.maximum(scale, 1e-300)), name

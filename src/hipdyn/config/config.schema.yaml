@@ -336,7 +336,15 @@ properties:
       items: {type: string}
 
   studies:
-    description: parameter studies (convergence, sensitivity); their keys are checked by the study code
+    description: >-
+      parameter studies (convergence, sensitivity, readings, ensembles), three kinds, each point a case checked as
+      one: a grid (base, parameters: dotted case key -> values, overrides, initial_gap_um); a variants study (cases,
+      variants: name -> case override, optional parameters, overrides); an ensemble (cases, optional variants,
+      overrides, ensemble: {members: N from 1 to 1000, perturbation: {initial_position_relative: [eps, ...], each
+      0 < eps < 1}}: member j of N starts at r0 + eps |r0| (cos 2 pi j/N, sin 2 pi j/N), and the dataset gives every
+      summary and claim number per member and its spread, min/max/mean/std/count, over the members). Every kind
+      takes description, chunk_size and keep_timeseries. Their keys are checked by the study code
+      (hipdyn.config.studies), whose errors name the key and value
     type: object
     propertyNames: {$ref: "#/$defs/name"}
 

@@ -28,11 +28,28 @@ model variants (case overrides)::
 
 Its points are every (variant, case) pair, named ``<study>-<variant>-<case>``.
 
+An ensemble study (:class:`EnsembleStudy`) runs each case (under each variant) ``members``
+times, each member from an initial position moved by a stated relative amount::
+
+    studies:
+      ensemble_table2:
+        cases: [table2_R14_c50, fig08a]
+        variants: {default: {}}           # optional, as in a variants study
+        ensemble:
+          members: 4                      # N runs per case and perturbation
+          perturbation:
+            initial_position_relative: [1.0e-12, 1.0e-9]   # eps: |shift| = eps |r0|
+
+Its points are every (variant, eps, member, case), named
+``<study>-<variant>-e<k>-m<j>-<case>``; the gathered dataset gives every summary and claim
+number per member and their spread over the members.
+
 Both kinds run in chunks: one process integrates ``chunk_size`` points one after another
 (default :data:`DEFAULT_CHUNK_SIZE`), and keeps each point's full time series only with
 ``keep_timeseries: true`` (by default it keeps the summaries).  The unit of a chunk is an
 *item*: a grid point, or for a variants study the cases of one variant (and grid point),
-whose claims need every case together; a chunk holds whole items.
+for an ensemble the cases of one member, whose claims need every case together; a chunk
+holds whole items.
 """
 
 from __future__ import annotations
@@ -47,13 +64,20 @@ from .schema import ConfigError, case_leaf, deep_merge
 RUN_KEYS = {"chunk_size", "keep_timeseries"}
 STUDY_KEYS = {"base", "overrides", "parameters", "description", "initial_gap_um"} | RUN_KEYS
 VARIANT_STUDY_KEYS = {"cases", "overrides", "variants", "description", "parameters"} | RUN_KEYS
+ENSEMBLE_STUDY_KEYS = {"cases", "overrides", "variants", "description", "ensemble"} | RUN_KEYS
+ENSEMBLE_KEYS = {"members", "perturbation"}
+PERTURBATION_KEYS = {"initial_position_relative"}
+#: the ensemble's dimension of relative perturbations (its one perturbation key)
+ENSEMBLE_DIM = "initial_position_relative"
+#: largest number of ensemble members accepted
+MAX_MEMBERS = 1000
 #: points per chunk job: at about 0.5 s per compiled one-cycle point, a chunk is a job of
 #: about half a minute whose start-up (imports, JIT cache) is a few per cent of it
 DEFAULT_CHUNK_SIZE = 50
 #: largest chunk_size accepted (a chunk is one process; beyond this a killed job loses too much)
 MAX_CHUNK_SIZE = 10_000
 #: names of variants: they become part of file names
-_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_]*$")
+_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_]*\Z")  # \Z: no final newline, which $ allows
 
 
 def _nest(dotted: str, value) -> dict:
@@ -75,6 +99,30 @@ def _checked_parameters(where: str, params) -> dict:
         if len(set(map(repr, values))) != len(values):
             raise ConfigError(f"{where}.parameters.{key}: {values!r} has repeated values")
     return {k: list(v) for k, v in params.items()}
+
+
+def _checked_cases(where: str, names, cases: dict) -> list[str]:
+    """A study's ``cases`` (names of configured cases), checked."""
+    if not isinstance(names, list) or not names:
+        raise ConfigError(f"{where}.cases: {names!r} must be a non-empty list of case names")
+    for n in names:
+        if n not in cases:
+            raise ConfigError(f"{where}.cases: case {n!r} is not in cases")
+    if len(set(names)) != len(names):
+        raise ConfigError(f"{where}.cases: {names!r} has repeated cases")
+    return list(names)
+
+
+def _checked_variants(where: str, variants) -> dict:
+    """A study's ``variants`` (variant name -> case override), checked."""
+    if not isinstance(variants, dict) or not variants:
+        raise ConfigError(f"{where}.variants: {variants!r} must be a non-empty mapping of variant names to case overrides")
+    for v, over in variants.items():
+        if not isinstance(v, str) or not _NAME.match(v):
+            raise ConfigError(f"{where}.variants: the name {v!r} must match {_NAME.pattern} (it becomes part of file names)")
+        if over is not None and not isinstance(over, dict):
+            raise ConfigError(f"{where}.variants.{v}: {over!r} must be a mapping (a case override) or empty")
+    return {v: (over or {}) for v, over in variants.items()}
 
 
 def _index_width(shape: tuple[int, ...]) -> int:
@@ -234,25 +282,9 @@ class VariantStudy(_Chunking):
                 raise ConfigError(
                     f"{where}.{key}: unknown key (value {value!r}); allowed: {', '.join(sorted(VARIANT_STUDY_KEYS))}"
                 )
-        names = spec.get("cases")
-        if not isinstance(names, list) or not names:
-            raise ConfigError(f"{where}.cases: {names!r} must be a non-empty list of case names")
-        for n in names:
-            if n not in cases:
-                raise ConfigError(f"{where}.cases: case {n!r} is not in cases")
-        if len(set(names)) != len(names):
-            raise ConfigError(f"{where}.cases: {names!r} has repeated cases")
-        variants = spec.get("variants")
-        if not isinstance(variants, dict) or not variants:
-            raise ConfigError(f"{where}.variants: {variants!r} must be a non-empty mapping of variant names to case overrides")
-        for v, over in variants.items():
-            if not isinstance(v, str) or not _NAME.match(v):
-                raise ConfigError(f"{where}.variants: the name {v!r} must match {_NAME.pattern} (it becomes part of file names)")
-            if over is not None and not isinstance(over, dict):
-                raise ConfigError(f"{where}.variants.{v}: {over!r} must be a mapping (a case override) or empty")
         self.name = name
-        self.cases = list(names)
-        self.variants = {v: (over or {}) for v, over in variants.items()}
+        self.cases = _checked_cases(where, spec.get("cases"), cases)
+        self.variants = _checked_variants(where, spec.get("variants"))
         self.sweep = _checked_parameters(where, spec["parameters"]) if "parameters" in spec else {}
         self.overrides = spec.get("overrides") or {}
         self.description = spec.get("description", "")
@@ -312,6 +344,134 @@ class VariantStudy(_Chunking):
         return out
 
 
+class EnsembleStudy(_Chunking):
+    """An ensemble: ``members`` runs of each case (under each variant) whose initial position
+    is moved by a stated relative amount, so that the spread of every summary and claim
+    number over the members shows how much of it the initial state's last digits decide.
+
+    Parameters
+    ----------
+    name : str
+    spec : dict
+        The study's entry of ``studies``: ``cases``, ``ensemble`` (``members``: N, and
+        ``perturbation``: {``initial_position_relative``: [eps, ...]}), optional ``variants``
+        (as a variants study; default one variant ``default`` = {}), ``overrides`` and
+        ``description``.
+    cases : dict
+        The configuration's ``cases``.
+    default_initial : dict
+        ``defaults.initial`` (``x_mm``, ``y_mm``), for a case that does not set its own.
+
+    Member j of N (j = 0 .. N-1) of a case whose initial position (after the study's and
+    the variant's overrides) is r0 = (x0, y0) starts at
+    r0 + eps |r0| (cos phi_j, sin phi_j), phi_j = 2 pi j / N: N directions evenly spaced
+    around the circle, each at the distance eps |r0|; the initial velocity is unchanged.
+    The unperturbed case is not a member.  The claims pick the Fig. 8 cases by their initial
+    position to 1e-4 mm (:func:`hipdyn.analysis.claims.fig8_roles`), so eps |r0| must stay
+    below that for the claims to be evaluated.
+    """
+
+    kind = "ensemble"
+
+    def __init__(self, name: str, spec: dict, cases: dict, default_initial: dict):
+        where = f"studies.{name}"
+        for key, value in spec.items():
+            if key not in ENSEMBLE_STUDY_KEYS:
+                raise ConfigError(
+                    f"{where}.{key}: unknown key (value {value!r}); allowed: {', '.join(sorted(ENSEMBLE_STUDY_KEYS))}"
+                )
+        self.name = name
+        self.cases = _checked_cases(where, spec.get("cases"), cases)
+        self.variants = _checked_variants(where, spec["variants"]) if "variants" in spec else {"default": {}}
+        self.members, self.epsilons = _checked_ensemble(f"{where}.ensemble", spec.get("ensemble"))
+        self.overrides = spec.get("overrides") or {}
+        self.description = spec.get("description", "")
+        self._default_initial = default_initial
+        self.chunk_size, self.keep_timeseries = _run_settings(where, spec)
+
+    @property
+    def parameters(self) -> dict:
+        """The study's dimensions and their values: variant, the relative perturbation, the
+        member, the case."""
+        return {"variant": list(self.variants), ENSEMBLE_DIM: list(self.epsilons),
+                "member": list(range(self.members)), "case": list(self.cases)}
+
+    def _tags(self, k: int, j: int) -> str:
+        we = max(1, len(str(len(self.epsilons) - 1)))
+        wm = _index_width((self.members,))
+        return f"e{k:0{we}d}-m{j:0{wm}d}"
+
+    def point_name(self, variant: str, case: str, k: int, j: int) -> str:
+        """``<study>-<variant>-e<k>-m<j>-<case>``: perturbation k, member j."""
+        return f"{self.name}-{variant}-{self._tags(k, j)}-{case}"
+
+    def item_name(self, variant: str, k: int, j: int) -> str:
+        """The item of one member of one variant at one perturbation: its cases, summarized
+        together (the claims need them all)."""
+        return f"{self.name}-{variant}-{self._tags(k, j)}"
+
+    def _members(self):
+        return [(v, k, j) for v in self.variants for k in range(len(self.epsilons)) for j in range(self.members)]
+
+    def items(self) -> list[tuple[str, list[str]]]:
+        """Every (variant, perturbation, member) as an item whose points are its cases."""
+        return [(self.item_name(v, k, j), [self.point_name(v, c, k, j) for c in self.cases]) for v, k, j in self._members()]
+
+    def points(self) -> list[tuple[str, dict]]:
+        """Every point as (point name, {"variant", "perturbation", "eps", "member", "case",
+        "values"}), variant-major, then perturbation, member, case; ``values`` is empty (an
+        ensemble sweeps no case key)."""
+        return [(self.point_name(v, c, k, j), {"variant": v, "perturbation": k, "eps": self.epsilons[k], "member": j,
+                                               "case": c, "values": {}})
+                for v, k, j in self._members() for c in self.cases]
+
+    def point_cases(self, cases: dict) -> dict[str, dict]:
+        """Every point as a case override: the case, the study's overrides, the variant's,
+        then the member's initial position."""
+        out = {}
+        for name, p in self.points():
+            over = deep_merge(deep_merge(cases[p["case"]] or {}, self.overrides), self.variants[p["variant"]])
+            initial = {**self._default_initial, **(over.get("initial") or {})}
+            x0, y0 = initial["x_mm"], initial["y_mm"]
+            shift = p["eps"] * math.hypot(x0, y0)
+            if shift == 0.0:
+                raise ConfigError(f"studies.{self.name}: point {name}: the initial position of case {p['case']} is "
+                                  "the cup centre (0, 0), which a relative perturbation does not move")
+            phi = 2.0 * math.pi * p["member"] / self.members
+            out[name] = deep_merge(over, {"initial": {"x_mm": x0 + shift * math.cos(phi),
+                                                      "y_mm": y0 + shift * math.sin(phi)}})
+        return out
+
+
+def _checked_ensemble(where: str, spec) -> tuple[int, list[float]]:
+    """An ensemble study's ``ensemble`` block: (members, relative perturbations), checked."""
+    if not isinstance(spec, dict):
+        raise ConfigError(f"{where}: {spec!r} must be a mapping with members and perturbation")
+    for key, value in spec.items():
+        if key not in ENSEMBLE_KEYS:
+            raise ConfigError(f"{where}.{key}: unknown key (value {value!r}); allowed: {', '.join(sorted(ENSEMBLE_KEYS))}")
+    n = spec.get("members")
+    if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= MAX_MEMBERS:
+        raise ConfigError(f"{where}.members: {n!r} must be a whole number from 1 to {MAX_MEMBERS}")
+    pert = spec.get("perturbation")
+    if not isinstance(pert, dict) or not pert:
+        raise ConfigError(f"{where}.perturbation: {pert!r} must be a mapping with {', '.join(sorted(PERTURBATION_KEYS))}")
+    for key, value in pert.items():
+        if key not in PERTURBATION_KEYS:
+            raise ConfigError(f"{where}.perturbation.{key}: unknown key (value {value!r}); "
+                              f"allowed: {', '.join(sorted(PERTURBATION_KEYS))}")
+    key = f"{where}.perturbation.{ENSEMBLE_DIM}"
+    eps = pert.get(ENSEMBLE_DIM)
+    if not isinstance(eps, list) or not eps:
+        raise ConfigError(f"{key}: {eps!r} must be a non-empty list of numbers between 0 and 1")
+    for e in eps:
+        if isinstance(e, bool) or not isinstance(e, (int, float)) or not 0 < e < 1:
+            raise ConfigError(f"{key}: {e!r} must be a number between 0 and 1 (exclusive)")
+    if len(set(eps)) != len(eps):
+        raise ConfigError(f"{key}: {eps!r} has repeated values")
+    return n, [float(e) for e in eps]
+
+
 def _writes(override, dotted: str) -> bool:
     """Whether the case override ``override`` sets the case key ``dotted`` (a leaf or a
     section), or replaces a section above it."""
@@ -337,7 +497,13 @@ def _source_key(study, point: dict, dotted: str, data: dict) -> str:
     """The key, as the user wrote it, that gives the case key ``dotted`` its value in one
     point of ``study`` (the last in the order the point's override is merged)."""
     where = f"studies.{study.name}"
-    if isinstance(study, VariantStudy):
+    if isinstance(study, EnsembleStudy):
+        case = point["case"]
+        if dotted in ("initial", "initial.x_mm", "initial.y_mm"):
+            return f"{where}.ensemble.perturbation.{ENSEMBLE_DIM}"
+        if _writes(study.variants[point["variant"]], dotted):
+            return f"{where}.variants.{point['variant']}.{dotted}"
+    elif isinstance(study, VariantStudy):
         values, case = point["values"], point["case"]
         swept = _swept(dotted, values)
         if swept is not None:
@@ -358,6 +524,17 @@ def _source_key(study, point: dict, dotted: str, data: dict) -> str:
     return f"defaults.{dotted}"
 
 
+def point_values(study, point: dict) -> dict:
+    """What names one point of ``study`` (``point`` as :meth:`points` gives it): the grid
+    values; for a variants study the variant, the grid values and the case; for an ensemble
+    the variant, the relative perturbation, the member and the case."""
+    if isinstance(study, EnsembleStudy):
+        return {"variant": point["variant"], ENSEMBLE_DIM: point["eps"], "member": point["member"], "case": point["case"]}
+    if isinstance(study, VariantStudy):
+        return {"variant": point["variant"], **point["values"], "case": point["case"]}
+    return point
+
+
 def study_point_error(study, data: dict, exc: ConfigError) -> ConfigError:
     """The error ``exc`` of a point of ``study`` (which names the point's generated case,
     ``cases.<point>.<key>: ...``), restated for the user: the study, the point's parameter
@@ -372,10 +549,7 @@ def study_point_error(study, data: dict, exc: ConfigError) -> ConfigError:
             key, rest = msg[len(prefix) + 1:].split(": ", 1)
         else:
             continue
-        if isinstance(study, VariantStudy):
-            shown = {"variant": point["variant"], **point["values"], "case": point["case"]}
-        else:
-            shown = point
+        shown = point_values(study, point)
         values = ", ".join(f"{k} = {v!r}" if not isinstance(v, str) else f"{k} = {v}" for k, v in shown.items())
         source = _source_key(study, point, key, data) if key else f"studies.{study.name}"
         return ConfigError(f"studies.{study.name}: point {name} ({values}): {source}: {rest}")
@@ -383,7 +557,9 @@ def study_point_error(study, data: dict, exc: ConfigError) -> ConfigError:
 
 
 def studies_of(data: dict) -> dict:
-    """The checked studies of a parsed configuration (:class:`Study` or :class:`VariantStudy`)."""
+    """The checked studies of a parsed configuration (:class:`Study`, :class:`VariantStudy` or
+    :class:`EnsembleStudy`: a study with ``ensemble`` is an ensemble, one with ``variants``
+    a variants study, any other a grid)."""
     specs = data.get("studies") or {}
     if not isinstance(specs, dict):
         raise ConfigError(f"studies: {specs!r} must be a mapping of study names")
@@ -392,7 +568,9 @@ def studies_of(data: dict) -> dict:
     for name, spec in specs.items():
         if not isinstance(spec, dict):
             raise ConfigError(f"studies.{name}: {spec!r} must be a mapping")
-        if "variants" in spec:
+        if "ensemble" in spec:
+            out[name] = EnsembleStudy(name, spec, data["cases"], data["defaults"]["initial"])
+        elif "variants" in spec:
             out[name] = VariantStudy(name, spec, data["cases"])
         else:
             out[name] = Study(name, spec, data["cases"], c_um)

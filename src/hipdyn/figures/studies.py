@@ -263,6 +263,84 @@ def variant_sweep_maps(ds: xr.Dataset, case: str, variable: str = "p_max_oscilla
     return fig
 
 
+def variant_sweep_lines(ds: xr.Dataset, variable: str = "p_max_oscillation"):
+    """``variable`` over the one swept parameter of a model-variants study, one panel per case
+    and one line per variant (a failed point is a gap)."""
+    gdims = [d for d in ds[variable].dims if d not in ("variant", "case")]
+    if len(gdims) != 1:
+        raise ValueError(f"variant_sweep_lines: needs one swept parameter, got {gdims}")
+    (dim,) = gdims
+    f, label = _dim_label(dim)
+    factor, lab = SUMMARY_LABELS[variable]
+    cases = [str(c) for c in ds["case"].values]
+    with style():
+        fig, axes = plt.subplots(1, len(cases), figsize=(PAGE_WIDTH, 2.2), squeeze=False, constrained_layout=True)
+        for ax, case, letter in zip(axes.flat, cases, panel_letters(len(cases))):
+            for v in ds["variant"].values:
+                ax.plot(ds[dim].values * f, ds[variable].sel(variant=v, case=case).values * factor, "o-", ms=3,
+                        label=str(v))
+            ax.set_xscale("log")
+            ax.set_xlabel(label)
+            ax.set_ylabel(lab)
+            ax.set_title(case, loc="right")
+            panel_label(ax, letter)
+        axes.flat[0].legend(fontsize=6)
+    return fig
+
+
+def relative_range(spread: xr.DataArray) -> xr.DataArray:
+    """(max - min) / |mean| over the members, from a ``*_spread`` variable of an ensemble
+    (:func:`hipdyn.analysis.studies.gather_ensemble`); NaN where the mean is 0 or undefined."""
+    mean = abs(spread.sel(statistic="mean"))
+    return ((spread.sel(statistic="max") - spread.sel(statistic="min")) / mean.where(mean > 0)).drop_vars("statistic")
+
+
+def ensemble_spread_maps(ds: xr.Dataset, variables=("max_p_max", "mean_p_max", "mean_abs_moment", "p_max_oscillation")):
+    """The spread of an ensemble: per relative perturbation eps (columns of panels), a heat
+    map of log10 of the relative range (max - min) / |mean| over the members of each summary
+    quantity in ``variables`` (columns) for each (variant, case) (rows); below, when the
+    ensemble evaluated any claim, the same for the claim values (rows: variants). Cells with
+    no range (all members equal) show -16, the round-off of a double."""
+    eps = ds["initial_position_relative"].values
+    variants = [str(v) for v in ds["variant"].values]
+    cases = [str(c) for c in ds["case"].values]
+    rows = [(v, c) for v in variants for c in cases]
+    row_labels = [f"{v} / {c}" if len(variants) > 1 else c for v, c in rows]
+    evaluated = "claim_value_spread" in ds and bool(np.any(ds["claim_value_spread"].sel(statistic="count") > 0))
+    n_panels = 2 if evaluated else 1
+
+    def log_range(a):
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.log10(np.maximum(a, 1e-16))
+
+    with style():
+        height = 0.12 * len(rows) + 1.0 + (0.14 * len(variants) + 1.0 if evaluated else 0.0)
+        fig, axes = plt.subplots(n_panels, len(eps), figsize=(PAGE_WIDTH, height), squeeze=False, layout="constrained")
+        letters = iter(panel_letters(n_panels * len(eps)))
+        mesh = None
+        for k, e in enumerate(eps):
+            z = np.array([[float(relative_range(ds[f"{name}_spread"]).sel(initial_position_relative=e, variant=v, case=c))
+                           for name in variables] for v, c in rows])
+            ax = axes[0, k]
+            mesh = ax.imshow(log_range(z), aspect="auto", cmap="magma", vmin=-16, vmax=0)
+            ax.set_xticks(range(len(variables)), [SUMMARY_LABELS[n][1] for n in variables], rotation=30, ha="right", fontsize=5)
+            ax.set_yticks(range(len(rows)), row_labels if k == 0 else [], fontsize=4.5)
+            ax.set_title(f"eps = {e:g}", fontsize=7)
+            ax.grid(False)
+            panel_label(ax, next(letters))
+            if evaluated:
+                rr = relative_range(ds["claim_value_spread"]).sel(initial_position_relative=e)
+                ax = axes[1, k]
+                ax.imshow(log_range(rr.transpose("variant", "claim").values), aspect="auto", cmap="magma", vmin=-16, vmax=0)
+                ax.set_xticks(range(ds.sizes["claim"]), [str(c) for c in ds["claim"].values], fontsize=5)
+                ax.set_yticks(range(len(variants)), variants if k == 0 else [], fontsize=5)
+                ax.set_title("claim values", fontsize=6)
+                ax.grid(False)
+                panel_label(ax, next(letters))
+        fig.colorbar(mesh, ax=axes, shrink=0.6, label="log10 (max - min) / |mean| over the members")
+    return fig
+
+
 #: the summary quantities of :func:`study_overview`
 OVERVIEW = ("max_p_max", "mean_p_max", "max_abs_moment", "mean_abs_moment")
 

@@ -10,6 +10,12 @@ their fingerprints and integrates only the rest (with ``keep_timeseries``, also 
 point datasets are missing).  When all its items are done it writes the
 chunk file (every item summary of the chunk), which the study's gather reads.
 
+A point whose simulation fails (:class:`hipdyn.engines.SimulationError`: a step or wall
+budget spent, the penetration bound passed, a solver failure) is not dropped: its item's
+summary holds it with NaN summaries and the error as its reason, the other points of the
+item are summarized as usual, and the study dataset carries the reason in ``failure``.  A
+point that fails a physics check of its dataset stops the chunk (:class:`ChunkError`).
+
 An item's fingerprint is the SHA-256 of what fixes its points' merged configurations (the
 shared defaults, walking cycle and analysis settings, and each point's case override), of
 what its summary depends on beyond them (the probe time; for a variants study the
@@ -29,6 +35,7 @@ from ..analysis.checks import PhysicsCheckError, is_conservative
 from ..analysis.peaks import PeakAccumulator
 from ..analysis.studies import item_summary
 from ..config import Config, ConfigError
+from ..config.studies import point_values
 from ..engines import SimulationError, simulate
 from ..model.dynamics import Model
 from .atomic import write_json
@@ -56,7 +63,7 @@ def _shared_part(cfg: Config, study_name: str) -> str:
     scfg = cfg.study_config(study_name)
     shared = {k: scfg.data.get(k) for k in ("defaults", "iso14242", "analysis")}
     shared["probe_time_s"] = probe_time(cfg)
-    if cfg.studies[study_name].kind == "variants":
+    if cfg.studies[study_name].kind in ("variants", "ensemble"):
         shared["figures"] = cfg.figures
         shared["table2"] = cfg.table2_rows
     return sha256(json.dumps(shared, sort_keys=True, default=str))
@@ -86,18 +93,14 @@ def probe_time(cfg: Config) -> float:
 def point_label(cfg: Config, study_name: str, point: str) -> str:
     """``studies.NAME, point P (key = value, ...)``: a point named by what the user wrote."""
     study = cfg.studies[study_name]
-    info = dict(study.points())[point]
-    if study.kind == "variants":
-        values = {"variant": info["variant"], "case": info["case"], **info["values"]}
-    else:
-        values = info
+    values = point_values(study, dict(study.points())[point])
     text = ", ".join(f"{k} = {v}" for k, v in values.items())
     return f"studies.{study_name}, point {point} ({text})"
 
 
 class ChunkError(Exception):
-    """A point of the chunk could not be simulated or summarized; the message names the
-    study, the point and its parameter values."""
+    """A point of the chunk could not be summarized (or failed a physics check); the
+    message names the study, the point and its parameter values."""
 
 
 def read_summary(path: Path) -> dict | None:
@@ -154,19 +157,20 @@ def run_chunk(cfg: Config, study_name: str, chunk: int, summaries_dir, out, case
     rev = git_revision()
     # a grid point whose time series is not kept needs only the series its summary reads;
     # a variants item's claims read the whole dataset
-    series = "all" if keep or study.kind == "variants" else "summary"
+    series = "all" if keep or study.kind in ("variants", "ensemble") else "summary"
     probe = probe_time(cfg)
     items, computed, reused, integration = {}, 0, 0, 0.0
     fingerprints = item_fingerprints(cfg, study_name, chunks[chunk], code)
     for (item, points), fingerprint in zip(chunks[chunk], fingerprints):
         path = summaries_dir / f"{item}.json"
         old = read_summary(path)
-        kept = not keep or all((Path(cases_dir) / f"{p}.nc").is_file() for p in points)
+        failed = (old or {}).get("failures") or {}
+        kept = not keep or all((Path(cases_dir) / f"{p}.nc").is_file() for p in points if p not in failed)
         if old is not None and old.get("fingerprint") == fingerprint and kept:
             items[item] = old
             reused += 1
             continue
-        datasets, item_integration = {}, 0.0
+        datasets, failures, item_integration = {}, {}, 0.0
         for point in points:
             case = scfg.case(point)
             # the compiled engine hands its steps over to the peaks as it goes (bounded
@@ -179,16 +183,25 @@ def run_chunk(cfg: Config, study_name: str, chunk: int, summaries_dir, out, case
                 acc.add(t, z, contact, vimp)
                 peaks_s[0] += time.perf_counter() - t0
 
+            started = time.perf_counter()
             try:
                 traj = simulate(case, on_steps=take if acc is not None else None)
+            except SimulationError as exc:
+                # the point stays in the study: NaN summaries and this reason (item_summary)
+                failures[point] = str(exc)
+                item_integration += time.perf_counter() - started - peaks_s[0]
+                if log is not None:
+                    log(f"{point_label(cfg, study_name, point)}: failed: {exc}")
+                continue
+            try:
                 ds = to_dataset(traj, cfg.analysis, spectra=keep, rev=rev, peak_steps=acc, series=series)
-            except (SimulationError, PhysicsCheckError) as exc:
+            except PhysicsCheckError as exc:
                 raise ChunkError(f"{point_label(cfg, study_name, point)}: {exc}") from exc
             item_integration += traj.wall_time - peaks_s[0]
             if keep:
                 write_netcdf(ds, Path(cases_dir) / f"{point}.nc")
             datasets[point] = ds
-        summary = item_summary(study, datasets, cfg.figures, cfg.table2_rows, probe)
+        summary = item_summary(study, datasets, cfg.figures, cfg.table2_rows, probe, failures=failures)
         summary.update({"format": SUMMARY_FORMAT, "study": study_name, "item": item, "fingerprint": fingerprint,
                         "integration_s": item_integration})
         write_json(summary, path)
@@ -196,7 +209,8 @@ def run_chunk(cfg: Config, study_name: str, chunk: int, summaries_dir, out, case
         computed += 1
         integration += item_integration
         if log is not None:
-            log(f"{item}: {len(points)} point(s) integrated in {item_integration:.2f} s")
+            log(f"{item}: {len(points)} point(s) integrated in {item_integration:.2f} s"
+                + (f", {len(failures)} failed" if failures else ""))
     write_json({"format": CHUNK_FORMAT, "study": study_name, "chunk": chunk, "items": items}, Path(out))
     return {"items": items, "computed": computed, "reused": reused, "integration_s": integration,
             "wall_s": time.perf_counter() - start}

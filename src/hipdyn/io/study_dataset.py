@@ -5,13 +5,16 @@ from __future__ import annotations
 
 import xarray as xr
 
-from ..analysis.studies import gather, gather_variants
+from ..analysis.studies import gather, gather_ensemble, gather_variants
 from ..config import Config
 from .provenance import global_attributes, iso_duration, set_content_types, sha256
 
 #: variables of a study dataset that are not simulation results (ACDD coverage_content_type)
 CONTENT_TYPES = {
     "point": "auxiliaryInformation",
+    "failure": "qualityInformation",
+    "claim_verdict_counts": "qualityInformation",
+    "claim_value_spread": "qualityInformation",
     "variant_override": "auxiliaryInformation",
     "claim_verdict": "qualityInformation",
     "claim_value": "qualityInformation",
@@ -29,8 +32,9 @@ def study_fingerprint(cfg: Config, study: str) -> str:
 
 def study_dataset(cfg: Config, study: str, summaries: dict[str, dict], rev: str | None = None) -> xr.Dataset:
     """The dataset of ``study`` from the summaries of its items
-    (:func:`hipdyn.analysis.studies.gather`, or :func:`~hipdyn.analysis.studies.gather_variants`
-    for a model-variants study), with the global attributes of :func:`global_attributes`.
+    (:func:`hipdyn.analysis.studies.gather`, :func:`~hipdyn.analysis.studies.gather_variants`
+    for a model-variants study, :func:`~hipdyn.analysis.studies.gather_ensemble` for an
+    ensemble), with the global attributes of :func:`global_attributes`.
 
     Parameters
     ----------
@@ -46,7 +50,12 @@ def study_dataset(cfg: Config, study: str, summaries: dict[str, dict], rev: str 
     scfg = cfg.study_config(study)  # ConfigError for an unknown study
     spec = cfg.studies[study]
     probe = float(cfg.analysis.get("table2_time_s", 0.11))
-    if spec.kind == "variants":
+    if spec.kind == "ensemble":
+        ds = gather_ensemble(spec, summaries, cfg.table2_rows, probe)
+        summary = (f"the spread over {spec.members} members with the initial position perturbed by "
+                   f"{', '.join(f'{e:g}' for e in spec.epsilons)} (relative) of the summary quantities and "
+                   f"the article's claims on cases {', '.join(spec.cases)} under {len(spec.variants)} readings of the model")
+    elif spec.kind == "variants":
         ds = gather_variants(spec, summaries, cfg.table2_rows, probe)
         summary = (f"the article's claims and the summary quantities of cases {', '.join(spec.cases)} under "
                    f"{len(spec.variants)} readings of the model")
