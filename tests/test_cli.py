@@ -85,3 +85,30 @@ def test_other_missing_modules_are_not_hidden(monkeypatch):
     monkeypatch.setattr(cli, "_cmd_list", broken)
     with pytest.raises(ModuleNotFoundError):
         cli.main(["list", "--config", str(CONFIG)])
+
+
+def test_help_lists_the_user_commands_and_the_workflow_steps_apart(capsys):
+    import re
+
+    from hipdyn.cli import USER_COMMANDS
+
+    with pytest.raises(SystemExit):
+        build_parser().parse_args(["--help"])
+    out = capsys.readouterr().out
+    commands, _, steps = out.partition("workflow steps (run by the Snakefile's rules; each has --help):")
+    listed = re.findall(r"^    (\S+)  ", commands.split("commands:")[1], flags=re.M)
+    assert listed == list(USER_COMMANDS)
+    step_names = re.findall(r"^  (\S+)  ", steps, flags=re.M)
+    assert "chunk" in step_names and "spatial-figure" in step_names and not set(step_names) & set(USER_COMMANDS)
+    # every command a workflow rule runs is one of them, and still parses
+    rules = " ".join(p.read_text() for p in (ROOT / "workflow" / "rules").glob("*.smk"))
+    called = set(re.findall(r'"hipdyn ([a-z0-9-]+)', rules))
+    assert called and called <= set(step_names) | set(USER_COMMANDS), called
+    for name in step_names + list(USER_COMMANDS):
+        with pytest.raises(SystemExit):
+            build_parser().parse_args([name, "--help"])
+        assert capsys.readouterr().out.startswith(f"usage: hipdyn {name}")
+    for name in ("list", "run", "table2"):  # a description line, not only the usage
+        with pytest.raises(SystemExit):
+            build_parser().parse_args([name, "--help"])
+        assert capsys.readouterr().out.split("\n\n")[1].split()[0] in ("List", "Simulate", "Print")

@@ -230,7 +230,7 @@ def test_help_and_version_name_init(capsys):
     with pytest.raises(SystemExit):
         build_parser().parse_args(["--help"])
     text = " ".join(capsys.readouterr().out.split())  # argparse wraps lines
-    assert "hipdyn init DIR" in text and "init" in text.split("positional arguments:")[1]
+    assert "hipdyn init DIR" in text and "init" in text.split("commands:")[1]
     with pytest.raises(SystemExit):
         build_parser().parse_args(["init", "--help"])
     assert "cd DIR && snakemake -j2" in " ".join(capsys.readouterr().out.split())

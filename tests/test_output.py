@@ -49,7 +49,8 @@ def test_cli_list_reports_each_case_in_display_units(cfg):
     geometry, start and friction converted back from SI (m -> mm, um), not echoed from YAML."""
     res = subprocess.run([sys.executable, "-m", "hipdyn", "list"], capture_output=True, text=True, timeout=120)
     assert res.returncode == 0
-    lines = res.stdout.splitlines()
+    header, *lines = res.stdout.splitlines()
+    assert header.split()[0] == "case" and "time span" in header
     assert [line.split()[0] for line in lines] == list(cfg.case_names)
     for line in lines:
         c = cfg.case(line.split()[0])

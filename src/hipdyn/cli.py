@@ -67,6 +67,7 @@ def _cmd_list(args):
         st = cfg.studies.get(args.study)
         cfg = cfg.study_config(args.study)
         print(f"study {args.study}: {len(cfg.case_names)} points over " + ", ".join(f"{k} ({len(v)})" for k, v in st.parameters.items()))
+    print(f"{'case':24s} cup radius R_b, radial clearance c, initial ball centre (x, y), friction c_f/c_d, time span")
     for name in cfg.case_names + cfg.spatial_case_names:
         c = cfg.case(name)
         x, y = c.initial_state[:2]
@@ -416,11 +417,16 @@ def build_parser():
                                     "the folder of the installed pipeline.")
     pp.add_argument("file", metavar="FILE", nargs="?", default="", help="a file of the installed pipeline folder")
     pp.set_defaults(func=_cmd_path)
-    pl = sub.add_parser("list", help="list the cases of a configuration")
+    pl = sub.add_parser("list", help="list the cases of a configuration",
+                        description="List the cases of the configuration, one line each after a header: its geometry, "
+                                    "initial ball-centre position, friction coefficients and time span, in the "
+                                    "configuration's units (with --study: the points of a study).")
     pl.add_argument("--config", default=DEFAULT_CONFIG, help=CONFIG_HELP)
     pl.add_argument("--study", help="list the points of this study instead")
     pl.set_defaults(func=_cmd_list)
-    pr = sub.add_parser("run", help="simulate one case and write its NetCDF file")
+    pr = sub.add_parser("run", help="simulate one case and write its NetCDF file",
+                        description="Simulate one case of the configuration (or a study point) and write its NetCDF "
+                                    "dataset: time series, event log, peaks, physics checks and provenance.")
     pr.add_argument("case", help="name of the case to simulate, a key of the configuration's cases "
                                  "(hipdyn list shows them), or a study point with --study")
     pr.add_argument("--config", default=DEFAULT_CONFIG, help=CONFIG_HELP)
@@ -447,7 +453,9 @@ def build_parser():
                                     "(hipdyn run POINT --study STUDY, or keep_timeseries)")
     ps.add_argument("--out", help="output path (default results/studies/STUDY.nc)")
     ps.set_defaults(func=_cmd_study)
-    pt = sub.add_parser("table2", help="print Table 2, ours beside the published values")
+    pt = sub.add_parser("table2", help="print Table 2, ours beside the published values",
+                        description="Print Table 2 of the article (dynamic over quasi-static maximum pressure per cup "
+                                    "radius and clearance) from the case datasets, our values beside the published ones.")
     pt.add_argument("--config", default=DEFAULT_CONFIG, help=CONFIG_HELP)
     pt.add_argument("--cases", default="results/cases", help="folder of the case NetCDF files")
     pt.add_argument("--csv", help="also write the table as CSV (every case file must exist)")
@@ -544,7 +552,40 @@ def build_parser():
     pj.add_argument("--config", default=DEFAULT_CONFIG, help=CONFIG_HELP)
     pj.add_argument("--case", help="case of the 1 ms warm-up runs (default: the first case)")
     pj.set_defaults(func=_cmd_jit)
+    _group_commands(p, sub)
     return p
+
+
+#: the subcommands a user types; the others are the workflow's steps (the Snakefile's
+#: rules call them), listed apart in ``hipdyn --help``
+USER_COMMANDS = ("init", "list", "run", "table2", "html", "archive", "unpack", "path", "jit")
+
+
+class _HelpFormatter(argparse.HelpFormatter):
+    """argparse's help, but a description or epilog paragraph whose lines start with two
+    spaces is kept as written (the list of workflow steps)."""
+
+    def _fill_text(self, text, width, indent):
+        return "\n\n".join(par if par.startswith("  ") else super(_HelpFormatter, self)._fill_text(par, width, indent)
+                           for par in text.split("\n\n"))
+
+
+def _group_commands(p, sub):
+    """``hipdyn --help``: the user commands under "commands", the workflow's steps after them
+    in a group of their own (each still runs as ``hipdyn STEP``, with its own --help)."""
+    steps = [a for a in sub._choices_actions if a.dest not in USER_COMMANDS]
+    sub._choices_actions[:] = [a for a in sub._choices_actions if a.dest in USER_COMMANDS]
+    sub._choices_actions.sort(key=lambda a: USER_COMMANDS.index(a.dest))
+    sub.metavar = "COMMAND"
+    sub.help = "one of the commands below (hipdyn COMMAND --help)"
+    p._positionals.title = "commands"
+    width = max(len(a.dest) for a in steps) + 2
+    import textwrap
+
+    p.epilog = ("workflow steps (run by the Snakefile's rules; each has --help):\n\n"
+                + "\n".join(textwrap.fill(a.help, 79, initial_indent=f"  {a.dest:{width}s}",
+                                           subsequent_indent=" " * (width + 2)) for a in steps))
+    p.formatter_class = _HelpFormatter
 
 
 def _cmd_wear(args):
