@@ -105,7 +105,7 @@ def test_archive_holds_every_dataset_config_manifest_and_metadata(run):
             assert hashlib.sha256(zf.read(name)).hexdigest() == digest, name
         meta = json.loads(zf.read("metadata.json"))
         readme = zf.read("README.md").decode()
-    assert meta["license"] == "BSD-3-Clause" and "BSD-3-Clause" in readme
+    assert meta["license"] == "CC-BY-4.0" and "CC-BY-4.0" in readme
     assert meta["related_identifiers"][0]["identifier"] == "10.1016/j.triboint.2013.09.006"
     assert "10.1016/j.triboint.2013.09.006" in readme
     assert meta["version"] == __version__ and f"hipdyn {__version__}" in readme

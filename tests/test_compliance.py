@@ -200,7 +200,7 @@ def test_global_attributes_of_every_type(datasets):
     for kind in KINDS:
         with xr.open_dataset(datasets[kind]) as ds:
             a = ds.attrs
-            assert a["Conventions"] == "CF-1.10, ACDD-1.3" and a["license"] == "BSD-3-Clause", kind
+            assert a["Conventions"] == "CF-1.10, ACDD-1.3" and a["license"] == "CC-BY-4.0", kind
             assert "friction-induced vibration" in a["keywords"] and a["creator_name"], kind
             assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", a["date_created"]), kind
             assert a["history"].startswith(a["date_created"] + " hipdyn "), kind

@@ -4,8 +4,8 @@ per-case tables, and the list of assumptions, all built from the
 configuration, the table CSV files and the case datasets.
 
 The functions return HTML strings; the notebook displays them with
-``IPython.display.HTML`` so that ``jupyter nbconvert --to html --no-input`` keeps them
-as they are.  No number is typed in here: every value comes from the configuration,
+``IPython.display.HTML`` so that ``hipdyn html`` (the report's page, code cells hidden)
+keeps them as they are.  No number is typed in here: every value comes from the configuration,
 a CSV file or a dataset.
 """
 
@@ -357,7 +357,8 @@ def rebuild_html() -> str:
         "repository root, after its cases exist in <code>results/cases/</code> (<code>.venv/bin/hipdyn run CASE</code>): "
         "<code>.venv/bin/papermill --cwd . -k hipdyn notebooks/fig08.ipynb /tmp/fig08.ipynb</code>. This report: "
         "<code>.venv/bin/papermill --cwd . -k hipdyn notebooks/report.ipynb /tmp/report.ipynb</code>, then "
-        "<code>.venv/bin/jupyter nbconvert --to html --no-input /tmp/report.ipynb</code>.</p>"
+        "<code>.venv/bin/hipdyn html /tmp/report.ipynb /tmp/report.html</code> (one self-contained page, "
+        "code cells hidden, as the workflow makes it).</p>"
     )
 
 

@@ -55,7 +55,8 @@ README_MEMBER = "README.md"
 METADATA_MEMBER = "metadata.json"
 INPUTS_MEMBER = "inputs/iso14242_1.nc"
 TABLE2_MEMBER = "tables/table2.nc"
-LICENSE = "BSD-3-Clause"
+#: the licence of the archived datasets (as their ``license`` attribute: hipdyn.io.provenance)
+LICENSE = "CC-BY-4.0"
 DEFAULT_AUTHORS = ("hipdyn developers",)
 #: members restored by :func:`unpack` (the others are metadata or rebuilt by the workflow)
 RESTORED_FOLDERS = ("cases", "inputs")

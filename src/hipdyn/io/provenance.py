@@ -27,8 +27,9 @@ CONTACT_FLAGS = {"flag_values": np.array([0, 1], np.int8), "flag_meanings": "fre
 KEYWORDS = ("hip implant", "artificial hip joint", "ceramic-on-ceramic", "contact mechanics",
             "friction-induced vibration", "Hertz contact", "Stribeck friction", "ISO 14242-1",
             "tribology", "simulation")
-#: the licence of the software and of the datasets it writes (SPDX identifier)
-LICENSE = "BSD-3-Clause"
+#: the licence of the datasets hipdyn writes (SPDX identifier; the ACDD ``license``): data and
+#: figures are free to reuse with attribution; the software itself is BSD-3-Clause (LICENSE)
+LICENSE = "CC-BY-4.0"
 #: who makes the datasets: the authors of the software, as in pyproject.toml and CITATION.cff
 CREATOR = "hipdyn developers"
 #: the vocabulary of the ``standard_name`` attributes (only CF names are used)
