@@ -421,28 +421,27 @@ def _g(v, digits=3) -> str:
 
 
 def markdown_table(datasets: dict[str, xr.Dataset]) -> str:
-    """The results table of docs/calibration.md: per reading the fitted v0 and xi, the valley
-    (its extent, when it spans more than a decade), the residual RMS of the ratio, the six
-    ratios at the fit, the failed runs and the wall time; the published ratios last."""
+    """The results table of docs/calibration.md: per reading the fitted v0 and xi, the
+    extent of the set of grid points within the valley tolerance (and whether it spans more
+    than a decade, a valley), the residual RMS of the ratio, the six ratios at the fit, the
+    failed runs and the wall time; the published ratios last."""
     first = next(iter(datasets.values()))
     rows = first["row"].values.tolist()
-    head = ("| reading | v0 fit [m/s] | xi fit [s/m] | valley v0 [m/s] | valley xi [s/m] | RMS | "
+    head = ("| reading | v0 fit [m/s] | xi fit [s/m] | set v0 [m/s] | set xi [s/m] | valley | RMS | "
             + " | ".join(rows) + " | failed runs | wall [s] |")
-    lines = [head, "|" + "---|" * (9 + len(rows) - 2)]
+    lines = [head, "|" + "---|" * (7 + len(rows) + 2)]
     for name, ds in datasets.items():
         s = summary(ds)
-        xi_fit = _g(s["fit_xi"]) if ds.attrs["fit_xi"] else "unused"
-        if s["is_valley"]:
-            v_range = f"{_g(s['valley_v0'][0], 2)} – {_g(s['valley_v0'][1], 2)}"
-            x_range = f"{_g(s['valley_xi'][0], 2)} – {_g(s['valley_xi'][1], 2)}" if ds.attrs["fit_xi"] else "unused"
-        else:
-            v_range = x_range = "no valley"
-        ratios = " | ".join(f"{r:.4f}" for r in s["fit_ratio"])
+        has_xi = bool(ds.attrs["fit_xi"])
+        v_range = f"{_g(s['valley_v0'][0], 2)} – {_g(s['valley_v0'][1], 2)}"
+        x_range = f"{_g(s['valley_xi'][0], 2)} – {_g(s['valley_xi'][1], 2)}" if has_xi else "unused"
+        ratios = " | ".join(f"{r:.5f}" for r in s["fit_ratio"])
         runs = ds.sizes["v0"] * ds.sizes["xi"] * ds.sizes["row"]
-        lines.append(f"| {name} | {_g(s['fit_v0'])} | {xi_fit} | {v_range} | {x_range} | {s['fit_rms']:.2g} | {ratios} | "
+        lines.append(f"| {name} | {_g(s['fit_v0'])} | {_g(s['fit_xi']) if has_xi else 'unused'} | {v_range} | {x_range} | "
+                     f"{'yes' if s['is_valley'] else 'no'} | {s['fit_rms']:.2g} | {ratios} | "
                      f"{s['failed_runs']} of {runs} | {s['wall_time_s']:.0f} |")
-    pub = " | ".join(f"{r:.4f}" for r in first["ratio_published"].values)
-    lines.append(f"| published (Table 2) | | | | | | {pub} | | |")
+    pub = " | ".join(f"{r:.5f}" for r in first["ratio_published"].values)
+    lines.append(f"| published (Table 2) | | | | | | | {pub} | | |")
     return "\n".join(lines)
 
 
