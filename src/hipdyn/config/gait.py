@@ -7,7 +7,9 @@ The file: a header line with the columns ``time_s, fe_deg, aa_deg, ie_deg, fx_N,
 the period T (``iso14242.period_s``), strictly increasing; flexion/extension, abduction/
 adduction, internal/external rotation [deg] of R = Rz(FE) Rx(AA) Ry(IE); the load on the head
 in the pelvis frame (x anterior, y superior, z lateral) [N].  The last row, at T, repeats the
-first (the cycle is periodic).  Interpolation: :mod:`hipdyn.model.gait`.
+first (the cycle is periodic).  UTF-8, with or without a byte-order mark.  Interpolation:
+:mod:`hipdyn.model.gait`; samples whose spline swings outside their range (samples too close
+in time) are refused (:func:`hipdyn.model.interpolation.overshoot`).
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ import math
 from pathlib import Path
 
 from ..model.gait import Gait
+from ..model.interpolation import OVERSHOOT_RELATIVE, overshoot
 
 COLUMNS = ("time_s", "fe_deg", "aa_deg", "ie_deg", "fx_N", "fy_N", "fz_N")
 #: plausible bounds: |angle| <= 90 deg, |load component| <= 20 kN (the ISO peak is 3 kN)
@@ -25,6 +28,8 @@ MAX_FORCE_N = 20000.0
 MIN_ROWS = 8
 #: the last row repeats the first to within this (deg or N)
 CLOSURE = 1e-6
+#: the spline may leave the samples' range by OVERSHOOT_RELATIVE of it plus this (per unit)
+OVERSHOOT_FLOOR = {"deg": 0.1, "N": 1.0}
 
 
 class GaitError(ValueError):
@@ -40,7 +45,7 @@ def read_gait_csv(path, period: float, name: str | None = None) -> Gait:
     """
     name = str(path) if name is None else name
     try:
-        text = Path(path).read_text(encoding="utf-8")
+        text = Path(path).read_text(encoding="utf-8-sig")  # a byte-order mark (spreadsheet export) is skipped
     except FileNotFoundError:
         raise GaitError(f"{name}: no such file") from None
     except OSError as exc:
@@ -102,4 +107,29 @@ def read_gait_csv(path, period: float, name: str | None = None) -> Gait:
     values = [tuple(math.radians(v) for v in data[c]) for c in COLUMNS[1:4]]
     values += [tuple(data[c]) for c in COLUMNS[4:]]
     values = [v[:-1] + (v[0],) for v in values]  # closed exactly, as the periodic spline needs
-    return Gait(time=tuple(t), values=tuple(values), source=name)
+    gait = Gait(time=tuple(t), values=tuple(values), source=name)
+    _check_spline(gait, name, lines)
+    return gait
+
+
+def _check_spline(gait: Gait, name: str, lines: list) -> None:
+    """Refuse samples whose periodic cubic spline leaves their range by more than
+    :data:`~hipdyn.model.interpolation.OVERSHOOT_RELATIVE` of it plus :data:`OVERSHOOT_FLOOR`
+    (:func:`~hipdyn.model.interpolation.overshoot`): the model would be driven by the swing,
+    not by the data."""
+    for k, col in enumerate(COLUMNS[1:]):
+        angle = col.endswith("_deg")
+        unit, scale = ("deg", math.degrees(1.0)) if angle else ("N", 1.0)
+        floor = OVERSHOOT_FLOOR[unit] / scale
+        worst = overshoot(gait.breaks, gait.coefficients[k], gait.values[k], floor)
+        if worst is None:
+            continue
+        value, at, lo, hi, tol = (x * scale if i != 1 else x for i, x in enumerate(worst))
+        gaps = [gait.time[i + 1] - gait.time[i] for i in range(len(gait.time) - 1)]
+        i = min(range(len(gaps)), key=gaps.__getitem__)
+        raise GaitError(
+            f"{name}, column {col}: the periodic cubic spline through the samples reaches {value:.4g} {unit} at "
+            f"t = {at:.6g} s, outside the samples' range [{lo:g}, {hi:g}] {unit} by more than {tol:.4g} {unit} "
+            f"({OVERSHOOT_RELATIVE:.0%} of the range + {OVERSHOOT_FLOOR[unit]:g} {unit}); the closest samples "
+            f"(lines {lines[i]} and {lines[i + 1]}) are {gaps[i]:.3g} s apart: resample the cycle more evenly"
+        )

@@ -327,11 +327,15 @@ class Config:
 
 class _UniqueKeys:
     """Refuse a mapping that holds the same key twice (plain YAML keeps the last value
-    silently); mixed into PyYAML's safe loaders."""
+    silently); mixed into PyYAML's safe loaders.  YAML merge keys (``<<: *anchor``,
+    ``<<: [*a, *b]``) keep their standard meaning: the keys written in the mapping override
+    the merged ones, so only a key written twice in the mapping itself is refused."""
 
     def construct_mapping(self, node, deep=False):
         seen = {}
         for key_node, _value in node.value:
+            if key_node.tag == "tag:yaml.org,2002:merge":
+                continue  # merged by SafeConstructor.flatten_mapping in construct_mapping
             key = self.construct_object(key_node, deep=deep)
             if key in seen:
                 raise ConfigError(

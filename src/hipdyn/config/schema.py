@@ -175,7 +175,7 @@ def check(value, node: dict | None = None, path: str = "") -> None:
     if isinstance(value, str):
         if len(value) < node.get("minLength", 0):
             raise ConfigError(f"{where}: {value!r} must not be empty")
-        if "pattern" in node and not re.search(node["pattern"], value):
+        if "pattern" in node and not matches(node["pattern"], value):
             raise ConfigError(f"{where}: {value!r} must match {node['pattern']}")
     if isinstance(value, list):
         if len(value) < node.get("minItems", 0):
@@ -185,6 +185,13 @@ def check(value, node: dict | None = None, path: str = "") -> None:
                 check(item, node["items"], _join(path, i))
     if isinstance(value, dict):
         _check_mapping(value, node, path)
+
+
+def matches(pattern: str, text: str) -> bool:
+    """Whether ``text`` matches the schema ``pattern`` as JSON Schema (ECMA-262) reads it: a
+    search, with ``$`` the end of the text only (Python's ``$`` also matches before a final
+    newline, which would let ``"fig08a\\n"`` pass ``^[A-Za-z0-9_]+$``)."""
+    return re.search(re.sub(r"(?<!\\)\$$", r"\\Z", pattern), text) is not None
 
 
 def _check_mapping(value: dict, node: dict, path: str) -> None:
@@ -201,7 +208,7 @@ def _check_mapping(value: dict, node: dict, path: str) -> None:
                 raise ConfigError(f"{here}: the name {key!r} must be text")
             if "enum" in names and key not in names["enum"]:
                 raise ConfigError(f"{here}: unknown name (value {item!r}); allowed: {', '.join(names['enum'])}")
-            if "pattern" in names and not re.search(names["pattern"], key):
+            if "pattern" in names and not matches(names["pattern"], key):
                 why = f" ({names['description']})" if "description" in names else ""
                 raise ConfigError(f"{where}: the name {key!r} must match {names['pattern']}{why}")
         if key in props:

@@ -7,7 +7,8 @@ strike and -18 deg at mid-cycle.  Our definitions (``docs/model.md``, section on
 * load f_y(t): a periodic, monotone piecewise-cubic Hermite interpolant (PCHIP) through
   control points given in configuration.  PCHIP keeps every control value a local
   extremum where the data have one, so the peaks are exactly the configured values and the
-  load never leaves the range of the control values (never negative);
+  load never leaves the range of the control values (never negative); the interpolant is
+  checked against that range all the same (:func:`hipdyn.model.interpolation.overshoot`);
 * flexion theta(t) = theta_m + theta_a cos(2 pi t / T); omega and theta'' analytically.
 
 All functions take time in s and return SI values (N, rad, rad s-1, rad s-2).
@@ -20,6 +21,11 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from .interpolation import OVERSHOOT_RELATIVE, overshoot
+
+#: the interpolated load may leave the control values' range by OVERSHOOT_RELATIVE of it plus this [N]
+LOAD_OVERSHOOT_FLOOR_N = 1.0
 
 
 class CycleError(ValueError):
@@ -139,6 +145,15 @@ class WalkingCycle:
         if np.any(f < 0):
             raise CycleError(f"iso14242.load_force_N: {f.tolist()} must be >= 0 (the load only pushes)")
         x, c = _periodic_pchip(t, f, self.period)
+        worst = overshoot(x, c.T, f, LOAD_OVERSHOOT_FLOOR_N)
+        if worst is not None:
+            value, at, lo, hi, tol = worst
+            raise CycleError(
+                f"iso14242.load_time_s / load_force_N: the load interpolated through {t.tolist()} s / {f.tolist()} N "
+                f"reaches {value:.4g} N at t = {at % self.period:.6g} s, outside the control values' range "
+                f"[{lo:g}, {hi:g}] N by more than {tol:.4g} N ({OVERSHOOT_RELATIVE:.0%} of the range + "
+                f"{LOAD_OVERSHOOT_FLOOR_N:g} N)"
+            )
         # keep plain tuples: evaluation by bisect + Horner is ~20x faster than PPoly.__call__
         object.__setattr__(self, "_breaks", tuple(x.tolist()))
         object.__setattr__(self, "_coefs", tuple(map(tuple, c.T.tolist())))
