@@ -167,7 +167,7 @@ def test_input_figures_have_units_and_panel_labels(cfg):
 
 def test_missing_case_file_names_the_case_and_the_command(tmp_path, cfg):
     with pytest.raises(FileNotFoundError, match=r"fig08a.*hipdyn run fig08a"):
-        article.load_cases({"fig08a": tmp_path / "nope.nc"})
+        article.load_cases({"fig08a": tmp_path / "nope.nc"}, cfg)
     with pytest.raises(KeyError, match="fig08b"):
         article.figure_cases(cfg, "fig08", {"fig08a": "x.nc"})
 

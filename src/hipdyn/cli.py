@@ -5,14 +5,17 @@
 
 Errors in the configuration, a simulation or an archive are printed as one line on stderr,
 with exit status 2 (configuration) or 1 (simulation, missing input, refused archive); no
-output file is left behind.
+output file is left behind.  SIGINT, SIGTERM and SIGHUP end a command the same way: one
+line, status 128 + the signal's number, no partial or temporary file.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
 import os
+import signal
 import sys
 import time
 from pathlib import Path
@@ -21,8 +24,13 @@ from . import __version__
 from .config import ConfigError, load_config
 from .config.resources import MAX_OUTPUT_SAMPLES
 from .io.atomic import OutputError, check_output, writing
+from .io.provenance import ProvenanceError
 
 DEFAULT_CONFIG = "config/config.yaml"
+#: where `hipdyn run` and `hipdyn spatial-case` write without --out: beside, not into, the
+#: pipeline's results/cases/, results/studies/ and results/spatial_cases/, whose datasets the
+#: workflow's tables and figures read
+MANUAL_RESULTS = "results/manual"
 CONFIG_HELP = "the configuration file (YAML; default %(default)s)"
 
 #: optional dependencies -> (what needs it, the extra of hipdyn that installs it)
@@ -92,8 +100,7 @@ def _cmd_run(args):
         raise ConfigError(f"case: {args.case!r} has model: spatial; run it with hipdyn spatial-case {args.case} "
                           "(or snakemake -j2 spatial)")
     case = cfg.case(args.case)
-    default_out = f"results/studies/{args.study}/{args.case}.nc" if args.study else f"results/cases/{args.case}.nc"
-    out = check_output(Path(args.out or default_out))
+    out = check_output(Path(args.out or Path(MANUAL_RESULTS, *([args.study] if args.study else []), f"{args.case}.nc")))
     show = sys.stderr.isatty() and not args.quiet
     progress = _Progress(case.t_start, case.t_end, args.case, show)
     try:
@@ -165,9 +172,8 @@ def _cmd_study(args):
     out = check_output(Path(args.out or f"results/studies/{args.study}.nc"))
     probe = float(cfg.analysis.get("table2_time_s", 0.11))
     if args.cases:
-        import xarray as xr
-
         from .analysis.studies import summarize_items
+        from .io.cases import checked_case
 
         folder = Path(args.cases)
         datasets = {}
@@ -175,9 +181,9 @@ def _cmd_study(args):
             p = folder / f"{name}.nc"
             if not p.exists():
                 print(f"hipdyn: error: study {args.study!r}: point {name!r}: {str(p)!r} does not exist "
-                      f"(run: hipdyn run {name} --study {args.study})", file=sys.stderr)
+                      f"(run: hipdyn run {name} --study {args.study} --out {p})", file=sys.stderr)
                 return 1
-            datasets[name] = _read_dataset(xr, p)
+            datasets[name] = checked_case(p, scfg, name)
         summaries = summarize_items(study, datasets, cfg.figures, cfg.table2_rows, probe)
     else:
         from .io.chunks import ChunkError, read_chunks
@@ -196,9 +202,8 @@ def _cmd_study(args):
 
 
 def _cmd_table2(args):
-    import xarray as xr
-
     from .analysis.tables import table2
+    from .io.cases import checked_case
 
     cfg = load_config(args.config)
     outs = [check_output(Path(o)) for o in (args.csv, args.netcdf) if o]
@@ -206,10 +211,10 @@ def _cmd_table2(args):
     for row in cfg.table2_rows:
         p = Path(args.cases) / f"{row['case']}.nc"
         if p.exists():
-            datasets[row["case"]] = _read_dataset(xr, p)
+            datasets[row["case"]] = checked_case(p, cfg, row["case"])
         elif args.csv or args.netcdf:
             print(f"hipdyn: error: table2 case {row['case']!r}: {str(p)!r} does not exist "
-                  f"(run: hipdyn run {row['case']})", file=sys.stderr)
+                  f"(run: hipdyn run {row['case']} --out {p})", file=sys.stderr)
             return 1
     if args.csv or args.netcdf:
         from .io.tables import write_table2
@@ -357,15 +362,6 @@ class InputError(RuntimeError):
     """An input file that cannot be read; the message names the path and the reason."""
 
 
-def _read_dataset(xr, path: Path):
-    """``xr.load_dataset(path)``; a file that does not open as NetCDF is one line naming it."""
-    try:
-        return xr.load_dataset(path)
-    except (OSError, ValueError, RuntimeError) as exc:
-        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else (str(exc).splitlines() or [""])[0]
-        raise InputError(f"cannot read {str(path)!r} as NetCDF: {reason}") from None
-
-
 def _os_error_line(exc: OSError) -> str:
     """One line for an OS error: the path(s) and the reason."""
     paths = " -> ".join(repr(os.fsdecode(f)) for f in (exc.filename, exc.filename2) if f is not None)
@@ -430,7 +426,8 @@ def build_parser():
     pr.add_argument("case", help="name of the case to simulate, a key of the configuration's cases "
                                  "(hipdyn list shows them), or a study point with --study")
     pr.add_argument("--config", default=DEFAULT_CONFIG, help=CONFIG_HELP)
-    pr.add_argument("--out", help="output NetCDF path (default results/cases/CASE.nc)")
+    pr.add_argument("--out", help="output NetCDF path (default results/manual/CASE.nc, with --study "
+                                  "results/manual/STUDY/CASE.nc: not the workflow's results/cases/)")
     pr.add_argument("--quiet", action="store_true", help="no progress bar")
     pr.add_argument("--study", help="CASE is a point of this study (see hipdyn list --study NAME)")
     pr.set_defaults(func=_cmd_run)
@@ -518,7 +515,8 @@ def build_parser():
                                              "motion (the planar case in 3-D)")
     pv.add_argument("case", help="the case of the configuration (see hipdyn list)")
     pv.add_argument("--config", default=DEFAULT_CONFIG, help=CONFIG_HELP)
-    pv.add_argument("--out", help="the trajectory to write (default results/spatial_cases/CASE.nc)")
+    pv.add_argument("--out", help="the trajectory to write (default results/manual/spatial_cases/CASE.nc: not the "
+                                  "workflow's results/spatial_cases/)")
     pv.add_argument("--engine", choices=("compiled", "solve_ivp"), default=None,
                     help="spatial engine (default: compiled when numba is installed)")
     pv.set_defaults(func=_cmd_spatial_case)
@@ -684,7 +682,7 @@ def _cmd_spatial_case(args):
              "frame": "cup frame: x anterior, y superior (pole), z lateral", "wall_time_s": traj.wall_time,
              "engine": engine, "period_s": base.cycle.period, "case_config_yaml": base.config_yaml,
              "motion": "ISO 14242-1 (config iso14242 and ISO_MOTION)"}
-    out = Path(args.out) if args.out else Path("results") / "spatial_cases" / f"{args.case}.nc"
+    out = check_output(Path(args.out) if args.out else Path(MANUAL_RESULTS) / "spatial_cases" / f"{args.case}.nc")
     write_netcdf(spatial_dataset(traj, d, attrs, f"case {args.case} as configured", f"spatial-case {args.case}"), out)
     print(f"{args.case}: spatial, {traj.n_steps} steps, wall {traj.wall_time:.1f} s -> {out}")
     return 0
@@ -775,16 +773,56 @@ def _cmd_spatial_figure(args):
     return _draw_dataset_figure("spatial", args.spatial, "plot_spatial", args)
 
 
+class Terminated(BaseException):
+    """SIGTERM or SIGHUP (what ``timeout``, ``kill``, SLURM and a closed terminal send), raised
+    in the main thread like KeyboardInterrupt for SIGINT, so that the atomic writes remove
+    their temporary file and :func:`main` ends with one line."""
+
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = signum
+
+
+def _terminate(signum, _frame):
+    raise Terminated(signum)
+
+
+#: the signals :func:`main` handles as SIGINT is (when their disposition is the default: a
+#: SIGHUP that nohup set to be ignored stays ignored)
+TERMINATING = (signal.SIGTERM, signal.SIGHUP)
+
+
+@contextlib.contextmanager
+def _terminating_signals():
+    previous = {}
+    for sig in TERMINATING:
+        try:
+            if signal.getsignal(sig) is signal.SIG_DFL:
+                previous[sig] = signal.signal(sig, _terminate)
+        except ValueError:  # not the main thread: signals cannot be handled here
+            pass
+    try:
+        yield
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+
+
 def main(argv=None):
     args = build_parser().parse_args(argv)
     if _no_configuration_here(args):
         return 2
+    with _terminating_signals():
+        return _run(args)
+
+
+def _run(args):
     try:
         return args.func(args)
     except ConfigError as exc:
         print(f"hipdyn: config error: {exc}", file=sys.stderr)
         return 2
-    except (OutputError, InputError) as exc:
+    except (OutputError, InputError, ProvenanceError) as exc:
         print(f"hipdyn: error: {exc}", file=sys.stderr)
         return 1
     except ModuleNotFoundError as exc:
@@ -799,6 +837,10 @@ def main(argv=None):
         # Ctrl-C: one line and the shell's status for SIGINT; atomic writes leave no partial file
         print(f"hipdyn: interrupted ({args.command})", file=sys.stderr)
         return 130
+    except Terminated as exc:
+        # the shell's status for a signal: 128 + its number (143 SIGTERM, 129 SIGHUP)
+        print(f"hipdyn: terminated by {signal.Signals(exc.signum).name} ({args.command})", file=sys.stderr)
+        return 128 + exc.signum
     except BrokenPipeError:
         # the reader went away (hipdyn list | head): stop quietly, as other command-line tools do
         try:

@@ -64,20 +64,24 @@ def cycle_inputs(cfg, inputs_path=None, n: int = 10001) -> xr.Dataset:
     )
 
 
-def load_cases(case_paths: dict) -> dict:
-    """Open the case datasets named in ``case_paths`` (case name -> NetCDF path), in order.
+def load_cases(case_paths: dict, cfg) -> dict:
+    """Open the case datasets named in ``case_paths`` (case name -> NetCDF path), in order,
+    each checked to be that case of ``cfg`` (:func:`hipdyn.io.cases.checked_case`: a file of
+    another case or configuration raises ``ProvenanceError``).
 
     A missing file raises ``FileNotFoundError`` naming the case and the path, with the
     command that makes it.  The datasets are opened lazily (xarray caches what is read):
     a figure decompresses only the few variables it draws.
     """
+    from ..io.cases import checked_case
+
     out = {}
     for name, path in case_paths.items():
         if not Path(path).exists():
             raise FileNotFoundError(
                 f"case_paths[{name!r}]: {str(path)!r} does not exist (make it with: hipdyn run {name} --out {path})"
             )
-        out[name] = xr.open_dataset(path)
+        out[name] = checked_case(path, cfg, name, lazy=True)
     return out
 
 
@@ -92,7 +96,7 @@ def figure_cases(cfg, figure: str, case_paths: dict) -> dict:
     missing = [n for n in names if n not in case_paths]
     if missing:
         raise KeyError(f"case_paths: no path for case(s) {', '.join(missing)} of figures.{figure}")
-    return load_cases({n: case_paths[n] for n in names})
+    return load_cases({n: case_paths[n] for n in names}, cfg)
 
 
 def initial_position_mm(ds: xr.Dataset) -> tuple[float, float]:

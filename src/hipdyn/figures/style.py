@@ -6,7 +6,6 @@ Shared by the article's figures (:mod:`~hipdyn.figures.article`) and the studies
 
 from __future__ import annotations
 
-import os
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -14,6 +13,8 @@ import matplotlib
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.colors import to_rgb
+
+from ..io.atomic import atomic_path
 
 # ---------------------------------------------------------------------------------------
 # style
@@ -317,18 +318,16 @@ def save_figure(fig, png_path=None, pdf_path=None, dpi: int = 200) -> list[Path]
     """Save ``fig`` as PNG (``dpi``) and/or PDF, byte-for-byte reproducible.
 
     The PNG gets no ``Software`` entry, the PDF no ``CreationDate``; the SVG hash salt is
-    fixed in :data:`STYLE`.  Parent folders are created.  Each file is written to a
-    temporary name and renamed, so an interrupted save leaves no partial figure.
+    fixed in :data:`STYLE`.  Parent folders are created.  Each file is written by
+    :func:`hipdyn.io.atomic.atomic_path` (a temporary name, then a rename; only a regular
+    file is replaced), so an interrupted save leaves no partial figure.
     """
     written = []
     for path, fmt, meta in ((png_path, "png", {"Software": None}), (pdf_path, "pdf", {"CreationDate": None})):
         if path is None:
             continue
         path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_name(f".{path.name}.tmp")
-        with plt.rc_context(STYLE):
+        with atomic_path(path) as tmp, plt.rc_context(STYLE):
             fig.savefig(tmp, format=fmt, dpi=dpi, metadata=meta)
-        os.replace(tmp, path)
         written.append(path)
     return written

@@ -46,8 +46,9 @@ from pathlib import Path, PurePosixPath
 
 from .. import DOI, REFERENCE, __version__
 from ..config import Config, ConfigError, load_config
-from .atomic import OutputError, alive, atomic_path, free_space
-from .provenance import sha256
+from .atomic import OutputError, alive, atomic_path, check_target, free_space
+from .cases import checked_case
+from .provenance import ProvenanceError, sha256
 
 MANIFEST = "SHA256SUMS"
 CONFIG_MEMBER = "config.yaml"
@@ -97,7 +98,9 @@ def collect(cfg: Config, results) -> dict[str, Path]:
     Raises
     ------
     ArchiveError
-        Naming the first file that does not exist.
+        Naming the first file that does not exist, or a case dataset that is not its case of
+        ``cfg`` (another case, or made with another configuration:
+        :func:`hipdyn.io.cases.checked_case`).
     """
     results = Path(results)
     members = [INPUTS_MEMBER] + [case_member(c) for c in cfg.case_names]
@@ -109,6 +112,11 @@ def collect(cfg: Config, results) -> dict[str, Path]:
         if not p.is_file():
             raise ArchiveError(f"{m}: {str(p)!r} does not exist (build it first, e.g. snakemake -j2 all)")
         files[m] = p
+    for case in cfg.case_names:
+        try:
+            checked_case(files[case_member(case)], cfg, case, lazy=True).close()
+        except ProvenanceError as exc:
+            raise ArchiveError(f"{case_member(case)}: {exc}") from None
     return files
 
 
@@ -565,6 +573,10 @@ def _move_all(moves: list[tuple[Path, Path]], backup: Path) -> None:
     for _src, target in moves:
         if target.is_dir():
             raise OutputError(f"cannot unpack into {str(target)!r}: a folder is where the file belongs; nothing restored")
+        try:
+            check_target(target)
+        except OutputError as exc:
+            raise OutputError(f"cannot unpack: {exc}; nothing restored") from None
     done = []  # (target, its backup or None)
     made = []
     try:

@@ -2,7 +2,10 @@
 checks and messages of output paths.
 
 An interrupted or failed write leaves either the old complete file or none (the
-temporary file is removed on any error, including KeyboardInterrupt).  A process killed
+temporary file is removed on any error, including KeyboardInterrupt and the SIGTERM and
+SIGHUP that :func:`hipdyn.cli.main` turns into an exception).  Only a regular file is
+replaced, or a new one made: a symbolic link, device node, FIFO or folder at the output
+path is refused (:func:`check_target`).  A process killed
 outright (SIGKILL, power loss) cannot remove its temporary file; its name carries the
 writer's process id and host, so the next write of the same target removes those of
 writers on this host that no longer run.  :func:`write_json` writes JSON that way (the
@@ -20,6 +23,7 @@ import json
 import os
 import shutil
 import socket
+import stat
 import tempfile
 from pathlib import Path
 
@@ -28,12 +32,34 @@ class OutputError(RuntimeError):
     """An output path that cannot be written; the message names the path and the reason."""
 
 
-def check_output(path) -> Path:
-    """Refuse, before any work, an output ``path`` that cannot be written: a folder where the
-    file belongs, a parent that is a file or cannot be made, a folder without write access."""
+def check_target(path) -> Path:
+    """Refuse an output ``path`` that exists and is not a regular file: a folder, a symbolic
+    link (even to a regular file: the rename would replace the link, not its target), a
+    device node (``/dev/null``), a FIFO or a socket.  A write replaces only a regular file,
+    or makes a new one."""
     path = Path(path)
-    if path.is_dir():
+    try:
+        mode = os.lstat(path).st_mode
+    except (FileNotFoundError, NotADirectoryError):  # a new path (a parent that is a file: check_output says so)
+        return path
+    except OSError as exc:
+        raise OutputError(f"cannot write {str(path)!r}: {exc.strerror}") from None
+    if stat.S_ISREG(mode):
+        return path
+    if stat.S_ISDIR(mode):
         raise OutputError(f"{str(path)!r} is a folder; give the path of the file to write")
+    kind = ("a symbolic link" if stat.S_ISLNK(mode) else "a FIFO" if stat.S_ISFIFO(mode)
+            else "a socket" if stat.S_ISSOCK(mode) else "a device node" if stat.S_ISCHR(mode) or stat.S_ISBLK(mode)
+            else "not a regular file")
+    raise OutputError(f"{str(path)!r} is {kind}; an output replaces only a regular file: give a new path "
+                      "or that of a regular file")
+
+
+def check_output(path) -> Path:
+    """Refuse, before any work, an output ``path`` that cannot be written: one that exists and
+    is not a regular file (:func:`check_target`), a parent that is a file or cannot be made, a
+    folder without write access."""
+    path = check_target(path)
     parent = path.parent
     try:
         parent.mkdir(parents=True, exist_ok=True)
@@ -107,11 +133,12 @@ def remove_orphans(path) -> list[Path]:
 
 @contextlib.contextmanager
 def atomic_path(path):
-    """Yield a temporary path beside ``path``; when the block succeeds, give it the usual
+    """Yield a temporary path beside ``path`` (refused, before and after the block, when it
+    exists and is not a regular file: :func:`check_target`); when the block succeeds, give it the usual
     file mode (0666 less the umask: mkstemp makes 0600) and rename it to ``path``.  Orphaned
     temporary files of earlier, killed writes of ``path`` are removed first
     (:func:`remove_orphans`)."""
-    path = Path(path)
+    path = check_target(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     remove_orphans(path)
     prefix = f".{path.name}.{socket.gethostname()}.{os.getpid()}."
@@ -122,6 +149,7 @@ def atomic_path(path):
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)
+        check_target(path)  # made while the block ran
         os.replace(tmp, path)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):

@@ -19,6 +19,8 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from .provenance import ProvenanceError, sha256
+
 #: global attributes of a case dataset that always become variables along ``case`` (their
 #: long names); any other that differs between the cases does too
 PER_CASE_ATTRIBUTES = {
@@ -35,6 +37,62 @@ PER_CASE_ATTRIBUTES = {
 }
 #: ``event_kind`` past the last event of a case
 NO_EVENT = 0
+
+
+def checked_case(path, cfg, name: str, lazy: bool = False) -> xr.Dataset:
+    """The case dataset at ``path``, after checking that it is case ``name`` of ``cfg``.
+
+    Every reader of a case dataset (Table 2, the figures, the report, a study gathered from
+    point datasets, the archive) takes it from here: a file written by ``hipdyn run`` with
+    another configuration, or holding another case, under the name of the case it serves
+    is refused instead of being used.
+
+    Parameters
+    ----------
+    path : path
+        The NetCDF file.
+    cfg : hipdyn.config.Config
+        The configuration the dataset serves (for a study point: ``cfg.study_config(study)``).
+    name : str
+        The case (or study point) of ``cfg`` it must be.
+    lazy : bool
+        Open it lazily (``xr.open_dataset``: the caller reads what it needs) instead of
+        loading it into memory.
+
+    The dataset must record the case name (``case``) and the case's configuration
+    (``case_config_yaml``) whose SHA-256 is ``sha256(cfg.case(name).config_yaml)``; a
+    ``case_config_sha256`` it records must be that text's SHA-256.
+
+    Raises
+    ------
+    ProvenanceError
+        One line: the file, the recorded case and fingerprint, the expected ones.
+    """
+    p = Path(path)
+    expected = sha256(cfg.case(name).config_yaml)
+    try:
+        ds = xr.open_dataset(p) if lazy else xr.load_dataset(p)
+    except (OSError, ValueError, RuntimeError) as exc:
+        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else (str(exc).splitlines() or [""])[0]
+        raise ProvenanceError(f"cannot read {str(p)!r} as NetCDF: {reason}") from None
+    case = ds.attrs.get("case")
+    text = ds.attrs.get("case_config_yaml")
+    recorded = sha256(text) if isinstance(text, str) else None
+    stored = ds.attrs.get("case_config_sha256", recorded)
+    problem = None
+    if case is None or recorded is None:
+        problem = "records no case name and configuration (not a hipdyn case dataset)"
+    elif stored != recorded:
+        problem = f"records case_config_sha256 {str(stored)[:12]}, not the SHA-256 of its case_config_yaml"
+    elif case != name or recorded != expected:
+        problem = f"holds case {case!r} with configuration SHA-256 {recorded[:12]}"
+    if problem is not None:
+        ds.close()
+        raise ProvenanceError(
+            f"{str(p)!r} {problem}; expected case {name!r} with configuration SHA-256 {expected[:12]} "
+            "(rerun the case with this configuration, e.g. snakemake, or give the file of this case)"
+        )
+    return ds
 
 
 def _paths(source) -> dict[str, Path | xr.Dataset]:

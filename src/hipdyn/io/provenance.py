@@ -36,6 +36,12 @@ CREATOR = "hipdyn developers"
 STANDARD_NAME_VOCABULARY = "CF Standard Name Table v93"
 
 
+class ProvenanceError(ValueError):
+    """A dataset that is not the one the configuration asks for (another case, another
+    configuration of the case, no record of either, or not a NetCDF file): one line naming
+    the file, what it records and what was expected (:func:`hipdyn.io.cases.checked_case`)."""
+
+
 def sha256(text: str) -> str:
     """SHA-256 hex digest of a text (the case configuration's fingerprint)."""
     return hashlib.sha256(text.encode()).hexdigest()
