@@ -200,7 +200,11 @@ def _series_grid(datasets: dict, var: str, ylabel: str, titles: list[str], trans
             drawn = plot_series(ax, t, y, color=COLOR, label="dynamic" if reference else None)
             if zoom:
                 ref = ds[reference].values * scale(reference) if reference is not None else None
-                add_zoom(ax, t, y, ref=ref)
+                unit = UNIT_OF_LABEL.get(var)
+                # side by side over the stance's end, where the load is low: the impact transients
+                # at heel strike (squeezed against t = 0 on the cycle's scale), then the vibration
+                add_zoom(ax, t, y, window=IMPACT_WINDOW, ref=ref, bounds=(0.56, 0.56, 0.15, 0.30), unit=unit)
+                add_zoom(ax, t, y, ref=ref, bounds=(0.84, 0.56, 0.15, 0.30), unit=unit)
             ax.set_title(titles[k], loc="right")
             panel_label(ax, panel_letters(n)[k])
             ax.set_xlim(t[0], t[-1])
@@ -217,6 +221,16 @@ def _series_grid(datasets: dict, var: str, ylabel: str, titles: list[str], trans
             ax.set_visible(False)
         fig.tight_layout()
     return fig
+
+
+#: time window [s] of the second zoom inset of Fig. 8: the first milliseconds, where the
+#: ball settles into the cup with its impacts
+IMPACT_WINDOW = (0.0, 0.005)
+#: the unit of the y-axis of a zoom inset, by variable
+UNIT_OF_LABEL = {"p_max_dyn": "MPa", "moment": "N m"}
+#: the least share of the cycle [%] in contact within an alpha sub-interval for Figs. 10(d)
+#: and 11(d) to show its mean pressure: below it the mean rests on a handful of samples
+MIN_SHARE_PERCENT = 0.1
 
 
 def fig08_pressure(datasets: dict):
@@ -264,7 +278,9 @@ def fig_contact(ds: xr.Dataset):
     (a) ball-centre trajectory inside the clearance circle [mm] (circle of radius c);
     (b) dif = P_qs^3 - P_d^3 over the cycle [MPa^3] (Eqs. 27-28);
     (c) share of the cycle in contact per alpha sub-interval [%];
-    (d) mean max contact pressure per alpha sub-interval [MPa].
+    (d) mean max contact pressure per alpha sub-interval [MPa], for the sub-intervals that
+        hold at least :data:`MIN_SHARE_PERCENT` of the cycle in contact; a sub-interval
+        visited less is marked with an x on the axis, its mean not drawn.
     """
     import yaml
 
@@ -311,6 +327,14 @@ def fig_contact(ds: xr.Dataset):
         ticks = edges[:: int(np.ceil(edges.size / 10))]
         for ax, var, letter in ((axes[1, 0], "contact_share", "c"), (axes[1, 1], "mean_p_max_dyn", "d")):
             vals = ds[var].values * scale(var)
+            if var == "mean_p_max_dyn":
+                share = ds["contact_share"].values
+                few = (share > 0) & (share < MIN_SHARE_PERCENT)
+                vals = np.where(share >= MIN_SHARE_PERCENT, vals, np.nan)
+                if few.any():
+                    ax.plot(centre[few], np.zeros(few.sum()), "x", ms=3.5, mew=0.8, color=REF_COLOR, clip_on=False,
+                            label=f"< {MIN_SHARE_PERCENT:g} % of the cycle: mean not shown", zorder=3)
+                    ax.legend(loc="upper right", fontsize=6)
             ax.bar(centre, np.nan_to_num(vals), width=width, color=COLOR, edgecolor="none")
             ax.set_xticks(ticks)
             ax.tick_params(axis="x", labelrotation=0)
@@ -339,14 +363,16 @@ def fig12_friction(datasets: dict):
                     label="quasi-static (ISO load)", zorder=3)
             p = ds["p_max_dyn"].values * scale("p_max_dyn")
             plot_series(ax, t, p, color=COLOR, label="dynamic")
-            add_zoom(ax, t, p, ref=ds["p_max_qs"].values * scale("p_max_qs"))
+            add_zoom(ax, t, p, ref=ds["p_max_qs"].values * scale("p_max_qs"), unit=UNIT_OF_LABEL["p_max_dyn"])
             ax.set_ylabel(label("p_max_dyn"))
             if col == 0:
                 ax.legend(loc="lower center")
             ax = axes[1, col]
             m = np.abs(ds["moment"].values)
-            plot_series(ax, t, m, color=COLOR)
-            add_zoom(ax, t, m)
+            drawn = plot_series(ax, t, m, color=COLOR)
+            add_zoom(ax, t, m, unit=UNIT_OF_LABEL["moment"])
+            if col == 0:
+                band_legend(ax, drawn, loc="upper left", fontsize=6, handlelength=1.4)
             ax.set_ylabel(label("abs_moment"))
             ax.set_xlabel(label("time"))
             for row in (0, 1):

@@ -272,9 +272,10 @@ def band_legend(ax, drawn: dict, loc="center right", **kwargs):
 ZOOM_WINDOW = (0.300, 0.305)
 
 
-def add_zoom(ax, t, y, window=ZOOM_WINDOW, ref=None, bounds=(0.70, 0.45, 0.28, 0.34)):
+def add_zoom(ax, t, y, window=ZOOM_WINDOW, ref=None, bounds=(0.70, 0.45, 0.28, 0.34), unit: str | None = None):
     """Inset on ``ax`` with ``y(t)`` (and ``ref(t)`` dashed) at full resolution over the
-    time ``window`` [s], so the oscillation hidden by the cycle-wide scale is visible.
+    time ``window`` [s], so the oscillation hidden by the cycle-wide scale is visible;
+    ``unit`` labels its y-axis, which has at most three ticks.
 
     Nothing is drawn (and None returned) when the data do not cover the window.
     """
@@ -289,6 +290,9 @@ def add_zoom(ax, t, y, window=ZOOM_WINDOW, ref=None, bounds=(0.70, 0.45, 0.28, 0
     ins.set_xlim(*window)
     ins.set_xticks(window)
     ins.tick_params(labelsize=5.5, length=2, pad=1)
+    ins.yaxis.set_major_locator(matplotlib.ticker.MaxNLocator(3))
+    if unit:
+        ins.set_ylabel(unit, fontsize=5.5, labelpad=1)
     # the two tick labels sit at the inset's corners: align them inwards, so that the right
     # one does not run over the inset's frame and the main axes' spine
     first, last = ins.get_xticklabels()

@@ -32,8 +32,9 @@ def plot_wear(wear: xr.Dataset):
         mesh = ax.pcolormesh(p_edges, np.degrees(b_edges), depth_um, shading="flat", cmap="viridis")
         ax.set_ylim(0, 90)
         ax.set_yticks([30, 60, 90])
-        ax.set_yticklabels(["30°", "60°", "90°"])
-        ax.set_rlabel_position(112.0)
+        ax.set_yticklabels(["β 30°", "60°", "90°"])
+        # the polar-angle labels between the 135 and 180 deg azimuth labels, clear of both
+        ax.set_rlabel_position(157.5)
         ax.set_xlabel(r"azimuth $\varphi$ = atan2(z, x); radius: polar angle from the pole")
         fig.colorbar(mesh, ax=ax, pad=0.12, label=r"wear depth per $10^6$ cycles ($\mu$m, linear)")
         panel_label(ax, "a")
