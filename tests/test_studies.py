@@ -386,3 +386,23 @@ def test_ensemble_spread_of_a_smooth_case_is_round_off(tmp_path, config_data):
         assert np.all(np.isnan(hi[~finite])), name  # undefined (time_to_settle) in every member alike
         scale = np.maximum(np.abs(lo[finite]), np.abs(hi[finite]))
         assert np.all(hi[finite] - lo[finite] <= 1e-9 * np.maximum(scale, 1e-300)), name
+
+
+def test_shipped_v0_xi_sweeps_are_log_spaced_over_the_stated_ranges_for_the_readings_of_v_t_and_mu(cfg):
+    """friction_unstated_readings: v0 1e-4..1e-1 m/s and xi 0.1..1000 s/m, >= 7 values each,
+    evenly spaced in log; its variants are model_variants' readings of the same name (the
+    printed Eq. 13 among them); the Coulomb law, which has no xi, sweeps v0 alone."""
+    mv = cfg.studies["model_variants"].variants
+    assert mv["alpha_dot_printed"] == {"kinematics": {"alpha_dot": "printed"}}
+    st = cfg.studies["friction_unstated_readings"]
+    assert set(st.variants) == {"default", "alpha_dot_printed", "spin_minus", "friction_sign_twice"}
+    assert all(st.variants[v] == mv[v] for v in st.variants)
+    for key, lo, hi in (("friction.stribeck_velocity_m_per_s", 1e-4, 1e-1), ("friction.decay_s_per_m", 0.1, 1000.0)):
+        values = np.log10(st.sweep[key])
+        assert len(values) >= 7 and values[0] <= math.log10(lo) and values[-1] >= math.log10(hi)
+        np.testing.assert_allclose(np.diff(values), np.diff(values)[0], atol=1e-3)  # 4 significant digits
+    coulomb = cfg.studies["friction_unstated_coulomb"]
+    assert coulomb.variants == {"coulomb_tanh": mv["coulomb_tanh"]}
+    assert list(coulomb.sweep) == ["friction.stribeck_velocity_m_per_s"]
+    assert coulomb.sweep["friction.stribeck_velocity_m_per_s"] == st.sweep["friction.stribeck_velocity_m_per_s"]
+    assert cfg.studies["ensemble_readings"].variants == mv
