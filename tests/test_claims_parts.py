@@ -10,7 +10,7 @@ import pytest
 from hipdyn.analysis import claims
 
 from helpers import make_config
-from test_claims import CYCLE, SHORT, _c10_case, bouncing, oscillating, series
+from claim_series import CYCLE, SHORT, _c10_case, bouncing, oscillating, series
 
 NE = claims.NOT_EVALUABLE
 

@@ -216,7 +216,8 @@ def test_no_import_cycle():
 # ---------------------------------------------------------------------------------------
 # the layers
 # ---------------------------------------------------------------------------------------
-ALL = {"hipdyn", "model", "engines", "config", "analysis", "io", "figures", "report", "papermill_engine", "sources", "project", "cli", "__main__"}
+ALL = {"hipdyn", "model", "engines", "config", "analysis", "io", "figures", "report", "papermill_engine", "sources", "project",
+       "calibrate", "claims_at_fit", "cli", "__main__"}
 
 #: layer -> the layers it may import (itself included where it has several modules)
 LAYERS = {
@@ -231,6 +232,9 @@ LAYERS = {
     "papermill_engine": set(),
     "sources": set(),
     "project": {"hipdyn"},  # the shipped pipeline and `hipdyn init`
+    # runs of many cases for one result: the calibration on Table 2, the claims at its fit
+    "calibrate": {"hipdyn", "model", "engines", "config", "analysis", "io"},
+    "claims_at_fit": {"hipdyn", "model", "engines", "config", "analysis", "io"},
     "cli": ALL,
     "__main__": ALL,
 }
