@@ -16,10 +16,10 @@ from __future__ import annotations
 
 import csv
 import math
-from pathlib import Path
 
 from ..model.gait import Gait
 from ..model.interpolation import OVERSHOOT_RELATIVE, overshoot
+from .limits import MAX_GAIT_BYTES, InputTooLarge, read_bounded
 
 COLUMNS = ("time_s", "fe_deg", "aa_deg", "ie_deg", "fx_N", "fy_N", "fz_N")
 #: plausible bounds: |angle| <= 90 deg, |load component| <= 20 kN (the ISO peak is 3 kN)
@@ -45,11 +45,14 @@ def read_gait_csv(path, period: float, name: str | None = None) -> Gait:
     """
     name = str(path) if name is None else name
     try:
-        text = Path(path).read_text(encoding="utf-8-sig")  # a byte-order mark (spreadsheet export) is skipped
+        # a byte-order mark (spreadsheet export) is skipped
+        text = read_bounded(path, MAX_GAIT_BYTES, "gait file", "MAX_GAIT_BYTES").decode("utf-8-sig")
     except FileNotFoundError:
         raise GaitError(f"{name}: no such file") from None
     except OSError as exc:
         raise GaitError(f"{name}: cannot read the gait file: {exc.strerror}") from None
+    except InputTooLarge as exc:
+        raise GaitError(f"{name}: {exc}") from None
     except UnicodeDecodeError:
         raise GaitError(f"{name}: not UTF-8 text") from None
     rows = list(csv.reader(text.splitlines()))

@@ -15,11 +15,13 @@ import dataclasses
 import math
 from pathlib import Path
 
+import numpy as np
 import yaml
 
 from ..model.iso14242 import CycleError, WalkingCycle
 from ..model.params import Case, ContactLaw, Equations, Friction, Geometry, Kinematics, Material, ModeSettings, Solver
-from .resources import check_resources
+from .limits import MAX_CONFIG_BYTES, MAX_YAML_DEPTH, MAX_YAML_NODES, InputTooLarge, quote, read_bounded
+from .resources import WEAR_CONTACT_MAX_STEP_S, WEAR_OUTPUT_STEP_S, check_resources, check_wear_resources
 from .schema import YAML_LOADER, ConfigError, check, deep_merge
 from .studies import study_config_data, study_point_error, studies_of
 from .wear_study import wear_study_of
@@ -165,6 +167,8 @@ class Config:
             if COUPLES[run["couple"]].wear_factor_mm3_per_Nm is None and "wear_factor_mm3_per_Nm" not in run:
                 raise ConfigError(f"wear.{name}.couple: {run['couple']!r} has no wear factor of checked source; "
                                   "give wear_factor_mm3_per_Nm")
+            check_wear_resources(run["cycles"], self._cycle.period, WEAR_OUTPUT_STEP_S, WEAR_CONTACT_MAX_STEP_S,
+                                 (f"wear.{name}.cycles",) * 3)
             if "gait_csv" in run and self.root is not None:
                 from .gait import GaitError, read_gait_csv
 
@@ -274,7 +278,7 @@ class Config:
                 max_step=float(d["max_step_s"]),
             )
 
-        return Case(
+        case = Case(
             name=name,
             geometry=Geometry(cup_radius=r_b, clearance=c),
             material=Material(
@@ -323,6 +327,45 @@ class Config:
                 max_penetration_fraction=float(sol["max_penetration_fraction"]),
             ),
         )
+        _check_derived(case, p, where)
+        return case
+
+
+#: the derived constants of a case that the engines use, each with the key that sets it:
+#: (key, what, function of the case, whether it must be > 0); each must be finite
+_DERIVED = (
+    ("material.youngs_modulus_Pa", "the compliance (1 - nu^2) / E", lambda k: k.material.compliance, True),
+    ("material.density_kg_per_m3", "the ball's mass m", lambda k: k.mass, True),
+    ("material.density_kg_per_m3", "1 / m", lambda k: 1.0 / k.mass, True),
+    ("material.density_kg_per_m3", "the ball's moment of inertia I", lambda k: k.inertia, True),
+    ("material.density_kg_per_m3", "the ball's weight m g", lambda k: k.mass * k.gravity, False),
+    ("material.youngs_modulus_Pa", "the Hertz stiffness K", lambda k: k.stiffness, True),
+    ("material.youngs_modulus_Pa", "the contact radius coefficient K_a", lambda k: k.contact_radius_coefficient, True),
+    ("contact.impact_velocity_floor_m_per_s", "1 / v_imp at the floor",
+     lambda k: 1.0 / k.contact.impact_velocity_floor, True),
+    ("contact.impact_velocity_fixed_m_per_s", "1 / v_imp fixed", lambda k: 1.0 / k.contact.impact_velocity_fixed, True),
+    ("friction.stribeck_velocity_m_per_s", "1 / v0^2", lambda k: 1.0 / (k.friction.stribeck_velocity ** 2), True),
+)
+
+
+def _check_derived(case: Case, merged: dict, where: str) -> None:
+    """Refuse a case whose derived constants (:data:`_DERIVED`) overflow, underflow to zero or
+    divide by zero: values the schema allows one by one (``stribeck_velocity_m_per_s:
+    1.0e-300``) whose products the engines cannot use; the message names the key."""
+    for key, what, f, positive in _DERIVED:
+        try:
+            with np.errstate(all="ignore"):
+                value = float(f(case))
+        except (ArithmeticError, ValueError):
+            value = math.inf
+        if not math.isfinite(value) or positive and not value > 0.0:
+            section, _, leaf = key.partition(".")
+            given = merged.get(section, {}).get(leaf)
+            raise ConfigError(
+                f"{where}.{key}: {quote(given)} makes {what} {value:.3g}, not a finite number"
+                f"{' > 0' if positive else ''} (the value is allowed, but a constant of the model derived from it "
+                "overflows or divides by zero)"
+            )
 
 
 class _UniqueKeys:
@@ -366,11 +409,49 @@ else:  # PyYAML built without libyaml
     _FastUniqueKeyLoader = _UniqueKeyLoader
 
 
+def _check_size(node, name: str) -> None:
+    """Refuse a document whose nodes, each alias counted as often as it is used, exceed
+    :data:`MAX_YAML_NODES`, or that nests deeper than :data:`MAX_YAML_DEPTH` (an alias that
+    holds itself nests without end); one pass over the node graph, every node sized once."""
+    sizes: dict[int, int] = {}
+    stack = [(node, 0, False)]
+    while stack:
+        here, depth, children_done = stack.pop()
+        if id(here) in sizes:
+            continue
+        if isinstance(here, yaml.MappingNode):
+            children = [n for pair in here.value for n in pair]
+        elif isinstance(here, yaml.SequenceNode):
+            children = list(here.value)
+        else:
+            sizes[id(here)] = 1
+            continue
+        if children_done:
+            total = 1 + sum(sizes[id(c)] for c in children)
+            if total > MAX_YAML_NODES:
+                raise ConfigError(
+                    f"{name}, line {here.start_mark.line + 1}: this value expands to more than "
+                    f"{MAX_YAML_NODES:,} YAML nodes (aliases counted as often as used), the bound "
+                    "(hipdyn.config.limits.MAX_YAML_NODES)")
+            sizes[id(here)] = total
+            continue
+        if depth >= MAX_YAML_DEPTH:
+            raise ConfigError(
+                f"{name}, line {here.start_mark.line + 1}: mappings and lists nested deeper than "
+                f"{MAX_YAML_DEPTH} levels (or an alias inside itself), the bound (hipdyn.config.limits.MAX_YAML_DEPTH)")
+        stack.append((here, depth, True))
+        stack.extend((c, depth + 1, False) for c in children if id(c) not in sizes)
+
+
 def _parse(loader_class, text: str, name: str):
     loader = loader_class(text)
     loader.name = name
     try:
-        return loader.get_single_data()
+        node = loader.get_single_node()
+        if node is None:
+            return None
+        _check_size(node, name)
+        return loader.construct_document(node)
     finally:
         loader.dispose()
 
@@ -387,6 +468,9 @@ def read_yaml(text: str, name: str = "config"):
         pass
     try:
         return _parse(_UniqueKeyLoader, text, name)
+    except RecursionError:
+        raise ConfigError(f"{name}: mappings and lists nested deeper than the YAML parser can follow (the bound is "
+                          f"{MAX_YAML_DEPTH} levels, hipdyn.config.limits.MAX_YAML_DEPTH)") from None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         where = f"{name}, line {mark.line + 1}, column {mark.column + 1}" if mark else name
@@ -411,11 +495,14 @@ def load_config(path, name: str | None = None) -> Config:
     """
     name = str(path) if name is None else name
     try:
-        text = Path(path).read_text(encoding="utf-8")
+        raw = read_bounded(path, MAX_CONFIG_BYTES, "configuration file", "MAX_CONFIG_BYTES")
+        text = raw.decode("utf-8")
     except OSError as exc:
         raise ConfigError(f"{name}: cannot read the configuration file: {exc.strerror}") from None
+    except InputTooLarge as exc:
+        raise ConfigError(f"{name}: {exc}") from None
     except UnicodeDecodeError as exc:
-        line = _line_of(Path(path).read_bytes(), exc.start)
+        line = _line_of(raw, exc.start)
         raise ConfigError(f"{name}, line {line}: not UTF-8 text (byte {exc.object[exc.start]:#04x})") from None
     data = read_yaml(text, name)
     if data is None:
@@ -438,7 +525,7 @@ def case_from_record(text: str) -> Case:
     """The :class:`Case` a dataset was computed from, rebuilt from the case configuration it
     records (``case_config_yaml``, see :meth:`Config.case_yaml`), so that mass, K_a, ... are
     those of the run."""
-    cc = yaml.load(text, Loader=YAML_LOADER)
+    cc = _parse(_FastUniqueKeyLoader, text, "case_config_yaml")  # bounded like a configuration file
     name = cc["case"]
     cfg = Config({"defaults": cc["parameters"], "cases": {name: {}}, "iso14242": cc["iso14242"]})
     return cfg.case(name)

@@ -78,3 +78,63 @@ def check_resources(case: Case, where: str) -> None:
             f"and {n_out:.3g} output samples x {BYTES_PER_OUTPUT_SAMPLE} B), more than the bound of "
             f"{_gb(MAX_MEMORY_BYTES)} (hipdyn.config.resources.MAX_MEMORY_BYTES)"
         )
+
+
+#: the output step and largest contact step of a wear run [s] (``hipdyn wear``'s defaults:
+#: the workflow's runs, the config's ``wear`` section, use them)
+WEAR_OUTPUT_STEP_S = 1e-4
+WEAR_CONTACT_MAX_STEP_S = 1e-5
+
+#: memory per output sample of a spatial run [bytes]: the 6-component state on the grid and
+#: its copy, the about 40 derived series (x, n, f_n, v_t, omega, moment, ...) and the datasets
+#: built from them
+BYTES_PER_SPATIAL_SAMPLE = 800
+
+#: disk per output sample of a spatial run [bytes]: the trajectory's and the wear dataset's
+#: float64 series, before compression (an upper estimate of the files written)
+DISK_BYTES_PER_SPATIAL_SAMPLE = 320
+
+
+def wear_estimate(cycles: int, period: float, output_step: float, contact_max_step: float) -> dict:
+    """Output samples, memory and disk of a wear run of ``cycles`` cycles of ``period`` [s]:
+    the grid at ``output_step``, and the steps it takes at least in contact at
+    ``contact_max_step`` (:data:`BYTES_PER_STEP` each)."""
+    span = cycles * period
+    samples = span / output_step + 1
+    steps = span / contact_max_step
+    return {"span": span, "samples": samples, "steps": steps,
+            "memory": samples * BYTES_PER_SPATIAL_SAMPLE + steps * BYTES_PER_STEP,
+            "disk": samples * DISK_BYTES_PER_SPATIAL_SAMPLE}
+
+
+def check_wear_resources(cycles: int, period: float, output_step: float, contact_max_step: float,
+                         keys: tuple[str, str, str], free_bytes: float | None = None) -> None:
+    """Refuse, before the run, a wear run whose output grid exceeds :data:`MAX_OUTPUT_SAMPLES`,
+    whose memory estimate exceeds :data:`MAX_MEMORY_BYTES`, or whose files would not fit in
+    ``free_bytes`` (when given); ``keys`` names the cycles, the output step and the contact
+    step as the user gave them (``--cycles``, ... or ``wear.NAME.cycles``, ...).
+
+    Raises
+    ------
+    ConfigError
+        Naming the key, the estimate and the bound.
+    """
+    k_cycles, k_output, k_contact = keys
+    e = wear_estimate(cycles, period, output_step, contact_max_step)
+    if e["samples"] > MAX_OUTPUT_SAMPLES:
+        key, value = (k_cycles, cycles) if cycles > 200 else (k_output, output_step)
+        raise ConfigError(
+            f"{key}: {value!r} gives an output grid of {e['samples']:.3g} samples ({cycles} cycles of {period:g} s at "
+            f"{output_step:g} s), more than the bound of {MAX_OUTPUT_SAMPLES:.3g} (hipdyn.config.resources."
+            "MAX_OUTPUT_SAMPLES)")
+    if e["memory"] > MAX_MEMORY_BYTES:
+        key, value = (k_contact, contact_max_step) if e["steps"] * BYTES_PER_STEP > e["memory"] / 2 else (k_cycles, cycles)
+        raise ConfigError(
+            f"{key}: {value!r} needs about {_gb(e['memory'])} of memory ({e['samples']:.3g} output samples x "
+            f"{BYTES_PER_SPATIAL_SAMPLE} B and at least {e['steps']:.3g} steps at {contact_max_step:g} s x "
+            f"{BYTES_PER_STEP} B), more than the bound of {_gb(MAX_MEMORY_BYTES)} "
+            "(hipdyn.config.resources.MAX_MEMORY_BYTES)")
+    if free_bytes is not None and e["disk"] > free_bytes:
+        raise ConfigError(
+            f"{k_cycles}: {cycles!r} writes up to {_gb(e['disk'])} ({e['samples']:.3g} samples x "
+            f"{DISK_BYTES_PER_SPATIAL_SAMPLE} B), more than the {_gb(free_bytes)} free for the results")

@@ -21,6 +21,8 @@ from pathlib import Path
 
 import yaml
 
+from .limits import quote
+
 #: YAML safe loader: libyaml's when PyYAML has it (the same documents as the pure-Python
 #: parser, several times faster: the schema in 3 ms instead of 26 ms)
 YAML_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
@@ -165,21 +167,21 @@ def check(value, node: dict | None = None, path: str = "") -> None:
         types = node["type"] if isinstance(node["type"], list) else [node["type"]]
         if not any(_is(value, t) for t in types):
             want = " or ".join(_TYPES[t] for t in types)
-            raise ConfigError(f"{where}: {value!r} must be {want}{_number_hint(value)}")
+            raise ConfigError(f"{where}: {quote(value)} must be {want}{_number_hint(value)}")
     if isinstance(value, float) and not math.isfinite(value):
-        raise ConfigError(f"{where}: {value!r} must be finite")
+        raise ConfigError(f"{where}: {quote(value)} must be finite")
     if "enum" in node and value not in node["enum"]:
-        raise ConfigError(f"{where}: {value!r} must be one of {', '.join(map(str, node['enum']))}")
+        raise ConfigError(f"{where}: {quote(value)} must be one of {', '.join(map(str, node['enum']))}")
     if _is(value, "number") and not _in_range(value, node):
-        raise ConfigError(f"{where}: {value!r} must be {allowed_range(node)}")
+        raise ConfigError(f"{where}: {quote(value)} must be {allowed_range(node)}")
     if isinstance(value, str):
         if len(value) < node.get("minLength", 0):
-            raise ConfigError(f"{where}: {value!r} must not be empty")
+            raise ConfigError(f"{where}: {quote(value)} must not be empty")
         if "pattern" in node and not matches(node["pattern"], value):
-            raise ConfigError(f"{where}: {value!r} must match {node['pattern']}")
+            raise ConfigError(f"{where}: {quote(value)} must match {node['pattern']}")
     if isinstance(value, list):
         if len(value) < node.get("minItems", 0):
-            raise ConfigError(f"{where}: {value!r} must have at least {node['minItems']} items")
+            raise ConfigError(f"{where}: {quote(value)} must have at least {node['minItems']} items")
         if "items" in node:
             for i, item in enumerate(value):
                 check(item, node["items"], _join(path, i))
@@ -199,24 +201,24 @@ def _check_mapping(value: dict, node: dict, path: str) -> None:
     props = node.get("properties", {})
     extra = node.get("additionalProperties", True)
     if len(value) < node.get("minProperties", 0):
-        raise ConfigError(f"{where}: {value!r} must have at least {node['minProperties']} entries")
+        raise ConfigError(f"{where}: {quote(value)} must have at least {node['minProperties']} entries")
     for key, item in value.items():
         here = _join(path, key)
         if "propertyNames" in node:
             names = resolve(node["propertyNames"])
             if not isinstance(key, str):
-                raise ConfigError(f"{here}: the name {key!r} must be text")
+                raise ConfigError(f"{here}: the name {quote(key)} must be text")
             if "enum" in names and key not in names["enum"]:
-                raise ConfigError(f"{here}: unknown name (value {item!r}); allowed: {', '.join(names['enum'])}")
+                raise ConfigError(f"{here}: unknown name (value {quote(item)}); allowed: {', '.join(names['enum'])}")
             if "pattern" in names and not matches(names["pattern"], key):
                 why = f" ({names['description']})" if "description" in names else ""
-                raise ConfigError(f"{where}: the name {key!r} must match {names['pattern']}{why}")
+                raise ConfigError(f"{where}: the name {quote(key)} must match {names['pattern']}{why}")
         if key in props:
             check(item, props[key], here)
         elif extra is False:
             allowed = ", ".join(sorted(props))
             what = "unknown top-level key" if not path else "unknown key"
-            raise ConfigError(f"{here}: {what} (value {item!r}); allowed{' here' if path else ''}: {allowed}")
+            raise ConfigError(f"{here}: {what} (value {quote(item)}); allowed{' here' if path else ''}: {allowed}")
         elif isinstance(extra, dict):
             check(item, extra, here)
     for key in node.get("required", ()):

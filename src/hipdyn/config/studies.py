@@ -76,6 +76,9 @@ MAX_MEMBERS = 1000
 DEFAULT_CHUNK_SIZE = 50
 #: largest chunk_size accepted (a chunk is one process; beyond this a killed job loses too much)
 MAX_CHUNK_SIZE = 10_000
+#: most points of one study: every command checks every point when it loads the
+#: configuration (about 0.1 ms each), and a study is a job per chunk
+MAX_STUDY_POINTS = 20_000
 #: names of variants: they become part of file names
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_]*\Z")  # \Z: no final newline, which $ allows
 
@@ -574,7 +577,25 @@ def studies_of(data: dict) -> dict:
             out[name] = VariantStudy(name, spec, data["cases"])
         else:
             out[name] = Study(name, spec, data["cases"], c_um)
+        _check_point_count(f"studies.{name}", out[name])
     return out
+
+
+def point_count(study) -> int:
+    """The number of points of ``study``, from the lengths of its lists (without expanding them)."""
+    if isinstance(study, EnsembleStudy):
+        return len(study.variants) * len(study.epsilons) * study.members * len(study.cases)
+    if isinstance(study, VariantStudy):
+        return len(study.variants) * math.prod(study.sweep_shape) * len(study.cases)
+    return math.prod(study.shape)
+
+
+def _check_point_count(where: str, study) -> None:
+    n = point_count(study)
+    if n > MAX_STUDY_POINTS:
+        sizes = " x ".join(str(len(v)) for v in study.parameters.values()) or "its lists"
+        raise ConfigError(f"{where}: {n:,} points ({sizes}), more than the bound of {MAX_STUDY_POINTS:,} points "
+                          "(hipdyn.config.studies.MAX_STUDY_POINTS); split the study")
 
 
 def study_config_data(data: dict, study: str) -> dict:
