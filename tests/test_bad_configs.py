@@ -120,10 +120,10 @@ ROWS = [
     Bad("missing-key", drop("defaults.initial"), 2, "defaults.initial: missing key"),
     # the file's text
     Bad("key-given-twice", Text(lambda t: t.replace("cases:\n", "cases:\n  fig08d: {}\n", 1)), 2,
-        "config/config.yaml, line 39: key 'fig08d' appears twice in this mapping (first at line 35)", workflow=True),
+        "config/config.yaml, line 40: key 'fig08d' appears twice in this mapping (first at line 36)", workflow=True),
     Bad("broken-yaml", Text(lambda t: t.replace("iso14242:\n", "iso14242: [1, 2\n", 1)), 2,
-        "config/config.yaml, line 26, column 11: not valid YAML: expected ',' or ']', but got ':' "
-        "(while parsing a flow sequence at line 25)", workflow=True),
+        "config/config.yaml, line 27, column 11: not valid YAML: expected ',' or ']', but got ':' "
+        "(while parsing a flow sequence at line 26)", workflow=True),
     Bad("empty-file", Text(lambda t: "# nothing yet\n"), 2,
         "config/config.yaml: the file holds no configuration (empty, or comments only)", workflow=True),
     Bad("missing-file", MISSING, 2,

@@ -113,7 +113,7 @@ def test_root_past_moves_a_root_onto_the_new_side():
 def test_kernel_root_past_is_the_same_rule(config_data):
     """The numba twin on a real dense output moves roots as the Python rule does."""
     pytest.importorskip("numba")
-    from hipdyn.engines.kernels import _root_past
+    from hipdyn.engines.kernels import ARITH_BLAS, _root_past
 
     # a dense output of a straight motion x(t) = c + v (t - t0) along x
     c, v, t0, h = 5e-5, 0.02, 1e-3, 1e-5
@@ -122,7 +122,7 @@ def test_kernel_root_past_is_the_same_rule(config_data):
     y_old = np.array([c - v * 1e-15, 0.0, v, 0.0])
     tmp = np.empty((2, 4))
     root = t0  # 1e-15 s short of the crossing
-    got = _root_past(root, t0 + h, 1.0, t0, h, y_old, Q, c, tmp, False)
+    got = _root_past(root, t0 + h, 1.0, t0, h, y_old, Q, c, tmp, ARITH_BLAS)
 
     def g(x, y):
         return math.sqrt(y[0] * y[0] + y[1] * y[1]) - c

@@ -325,7 +325,8 @@ def _cmd_init(args):
 
 def _cmd_jit(args):
     """Compile (or load from numba's cache) the kernels of both engines with a 1 ms run of
-    one case per engine, so that no pipeline job pays the compilation (``make venv`` runs it)."""
+    one case per engine (the compiled ones in both arithmetics, ``solver.arithmetic``), so
+    that no pipeline job pays the compilation (``make venv`` runs it)."""
     import dataclasses
 
     import numba
@@ -338,7 +339,9 @@ def _cmd_jit(args):
     case = dataclasses.replace(case, t_end=case.t_start + 1e-3, output_step=min(case.output_step, 1e-4))
     for engine in ("solve_ivp", "compiled"):
         t = time.perf_counter()
-        simulate(dataclasses.replace(case, solver=dataclasses.replace(case.solver, engine=engine)))
+        for arithmetic in ("scipy", "fast") if engine == "compiled" else ("scipy",):
+            simulate(dataclasses.replace(case, solver=dataclasses.replace(case.solver, engine=engine,
+                                                                          arithmetic=arithmetic)))
         if engine == "compiled":
             from .engines import peak_kernels  # noqa: F401  (compiled, or loaded, at import)
         print(f"{engine:9s} kernels ready in {time.perf_counter() - t:5.2f} s")
@@ -348,13 +351,15 @@ def _cmd_jit(args):
     from .analysis.wear import CupGrid, wear_map
 
     t = time.perf_counter()
-    for engine in ("solve_ivp", "compiled"):
-        simulate_spatial_with(SpatialCase(base=case, motion=ISO_MOTION), engine)
+    for engine, arithmetic in (("solve_ivp", "scipy"), ("compiled", "scipy"), ("compiled", "fast")):
+        base = dataclasses.replace(case, solver=dataclasses.replace(case.solver, arithmetic=arithmetic))
+        simulate_spatial_with(SpatialCase(base=base, motion=ISO_MOTION), engine)
     wear_map(CupGrid(0.016, 2, 2), np.array([[0.0], [1.0], [0.0]]), np.ones(1), np.ones(1), 1e-4, 1e-4, 1e-16)
     print(f"{'spatial':9s} kernels ready in {time.perf_counter() - t:5.2f} s (both spatial engines and the wear map)")
-    from .engines.kernels import arithmetic_mode, rhs_contact_into
+    from .engines.kernels import arithmetic_mode, blas_core, rhs_contact_into
 
-    print(f"numba {numba.__version__}, cache {rhs_contact_into.stats.cache_path}, dot products: {arithmetic_mode()}")
+    print(f"numba {numba.__version__}, cache {rhs_contact_into.stats.cache_path}, BLAS {blas_core()}, "
+          f"solver.arithmetic fast: plain-loops, scipy: dot products: {arithmetic_mode()}")
     return 0
 
 
@@ -589,8 +594,10 @@ def _group_commands(p, sub):
 def _cmd_wear(args):
     """Run a spatial case under the full ISO 14242-1 motion for several cycles; write its
     trajectory (results/spatial/<case>.nc) and its Archard wear (results/wear/<case>.nc)."""
+    import dataclasses
+
     from .analysis.wear import run_wear, wear_case
-    from .engines.base import SimulationError
+    from .engines.base import SimulationError, arithmetic_used, blas_core
     from .engines.spatial import default_engine
     from .io.netcdf import write_netcdf
     from .io.spatial_dataset import spatial_dataset, wear_dataset
@@ -643,6 +650,8 @@ def _cmd_wear(args):
              "output_step_s": args.output_step_s, "n_steps": traj.n_steps, "rotation_sequence": "R = Rz(FE) Rx(AA) Ry(IE)",
              "frame": "cup frame: x anterior, y superior (pole), z lateral", "wall_time_s": traj.wall_time,
              "engine": engine, "period_s": case.base.cycle.period, "cup_inclination_deg": args.cup_inclination_deg,
+             "arithmetic": arithmetic_used(dataclasses.replace(case.base.solver, engine=engine), spatial=True),
+             "blas_core": blas_core(),
              "cup_anteversion_deg": args.cup_anteversion_deg,
              "motion": f"gait CSV {args.gait_csv}" if gait is not None else "ISO 14242-1 (config iso14242 and ISO_MOTION)"}
     ds = spatial_dataset(traj, d, attrs, f"case {args.case}, {args.couple}, {args.head_diameter_mm:g} mm head",
@@ -660,7 +669,9 @@ def _cmd_spatial_case(args):
     """Run a case of the configuration as it is (its geometry, material, initial state, span
     and solver settings) in the spatial model under the full ISO 14242-1 motion; write its
     trajectory (results/spatial_cases/<case>.nc)."""
-    from .engines.base import SimulationError
+    import dataclasses
+
+    from .engines.base import SimulationError, arithmetic_used, blas_core
     from .engines.spatial import default_engine, simulate_spatial_with
     from .io.netcdf import write_netcdf
     from .io.spatial_dataset import spatial_dataset
@@ -681,6 +692,8 @@ def _cmd_spatial_case(args):
              "n_steps": traj.n_steps, "rotation_sequence": "R = Rz(FE) Rx(AA) Ry(IE)",
              "frame": "cup frame: x anterior, y superior (pole), z lateral", "wall_time_s": traj.wall_time,
              "engine": engine, "period_s": base.cycle.period, "case_config_yaml": base.config_yaml,
+             "arithmetic": arithmetic_used(dataclasses.replace(base.solver, engine=engine), spatial=True),
+             "blas_core": blas_core(),
              "motion": "ISO 14242-1 (config iso14242 and ISO_MOTION)"}
     out = check_output(Path(args.out) if args.out else Path(MANUAL_RESULTS) / "spatial_cases" / f"{args.case}.nc")
     write_netcdf(spatial_dataset(traj, d, attrs, f"case {args.case} as configured", f"spatial-case {args.case}"), out)

@@ -17,6 +17,7 @@ defaults:
   solver:
     engine: solve_ivp
     method: RK45
+    arithmetic: scipy
     free: {rtol: 1.0e-06, atol_position_m: 1.0e-12, atol_velocity_m_per_s: 1.0e-09, max_step_s: 1.0e-05}
     contact: {rtol: 1.0e-06, atol_position_m: 1.0e-12, atol_velocity_m_per_s: 1.0e-09, max_step_s: 1.0e-05}
     max_steps: 20000000

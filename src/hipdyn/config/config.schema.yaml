@@ -204,6 +204,14 @@ $defs:
               halving (RKF45, hipdyn.engines.rkf45). Cross-check: RKF45 needs engine solve_ivp
             type: string
             enum: [RK45, RKF45]
+          arithmetic:
+            description: >-
+              the compiled engines' sums: scipy (the twin of scipy's RK45 arithmetic, bit for bit with the solve_ivp
+              engine where numba's loops or BLAS reproduce numpy's np.dot) or fast (plain loops in a fixed order and the
+              right-hand side with hoisted divisions: the same method, other roundings, no BLAS). The solve_ivp engine
+              always computes scipy's
+            type: string
+            enum: [scipy, fast]
           free: {$ref: "#/$defs/mode", description: "settings of free flight"}
           contact: {$ref: "#/$defs/mode", description: "settings of contact"}
           max_steps:
@@ -246,7 +254,7 @@ properties:
           initial: {required: [x_mm, y_mm, vx_m_per_s, vy_m_per_s]}
           time: {required: [start_s, end_s, output_step_s]}
           solver:
-            required: [engine, method, free, contact, max_steps, max_wall_time_s, max_penetration_fraction]
+            required: [engine, method, arithmetic, free, contact, max_steps, max_wall_time_s, max_penetration_fraction]
             properties:
               free: {$ref: "#/$defs/mode_complete"}
               contact: {$ref: "#/$defs/mode_complete"}

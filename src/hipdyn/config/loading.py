@@ -325,6 +325,7 @@ class Config:
                 max_steps=int(sol["max_steps"]),
                 max_wall_time=float(sol["max_wall_time_s"]),
                 max_penetration_fraction=float(sol["max_penetration_fraction"]),
+                arithmetic=sol["arithmetic"],
             ),
         )
         _check_derived(case, p, where)

@@ -277,3 +277,57 @@ def check_samples(case: Case, t: np.ndarray, z: np.ndarray, start: int, limit: f
             case.name, float(t[i]), "penetration", value=float(delta[i]), limit=limit,
             fraction=case.solver.max_penetration_fraction,
         )
+
+
+_BLAS_CORE = None
+
+
+def blas_core() -> str:
+    """numpy's BLAS as ``"<name> <version> <core>"``, e.g. ``"scipy-openblas 0.3.31 Haswell"``
+    (the core is the kernel set OpenBLAS's DYNAMIC_ARCH chose for this CPU), or what of it
+    can be found; the BLAS whose dot products the scipy arithmetic reproduces."""
+    global _BLAS_CORE
+    if _BLAS_CORE is None:
+        import ctypes
+        import glob
+        import os
+
+        try:
+            blas = np.show_config(mode="dicts")["Build Dependencies"]["blas"]
+            name = f"{blas.get('name', 'blas')} {blas.get('version', '')}".strip()
+        except Exception:  # numpy < 1.26 or a build without that record
+            name = "blas"
+        core = ""
+        libs = glob.glob(os.path.join(os.path.dirname(np.__file__), os.pardir, "numpy.libs", "*openblas*"))
+        for lib in libs:
+            try:
+                dll = ctypes.CDLL(lib)
+            except OSError:
+                continue
+            for sym in ("scipy_openblas_get_corename64_", "scipy_openblas_get_corename", "openblas_get_corename"):
+                fn = getattr(dll, sym, None)
+                if fn is not None:
+                    fn.restype = ctypes.c_char_p
+                    core = fn().decode()
+                    break
+            if core:
+                break
+        _BLAS_CORE = f"{name} {core}".strip()
+    return _BLAS_CORE
+
+
+def arithmetic_used(solver, spatial: bool = False) -> str:
+    """The arithmetic of a run with the solver settings ``solver``
+    (:class:`~hipdyn.model.params.Solver`), as datasets record it: ``"blas"`` for the
+    solve_ivp engine (numpy's np.dot, as scipy calls it), else the compiled engine's for
+    ``solver.arithmetic`` (:data:`hipdyn.engines.kernels.ARITH_NAMES`: ``"fma-loops"`` or
+    ``"blas"`` for scipy, ``"plain-loops"`` for fast); ``spatial``: of the spatial engines."""
+    if solver.engine != "compiled":
+        return "blas"
+    from . import kernels
+
+    if spatial:
+        from . import spatial_kernels
+
+        return kernels.ARITH_NAMES[spatial_kernels.arithmetic_code(solver.arithmetic)]
+    return kernels.ARITH_NAMES[kernels.arithmetic_code(solver.arithmetic)]

@@ -5,8 +5,9 @@ output grid, and stop at the first accepted step beyond the penetration bound or
 that is not finite; this driver runs the segments between contact events, grows the step
 record, checks the budgets every :data:`~hipdyn.engines.base.CHECK_EVERY` steps (every
 :data:`QUIET_STRIDE` times that without progress calls) and the states at each event, and
-returns the same :class:`~hipdyn.engines.base.Trajectory` as the solve_ivp engine (bit for
-bit where numba and numpy reach the same BLAS kernels; see the kernels' module notes).
+returns the same :class:`~hipdyn.engines.base.Trajectory` as the solve_ivp engine: with
+``solver.arithmetic: scipy`` bit for bit where numba and numpy reach the same BLAS kernels,
+with ``fast`` to round-off per step (see the kernels' module notes).
 """
 
 from __future__ import annotations
@@ -48,7 +49,7 @@ from .kernels import (
     TOO_SMALL_STEP,
     _ADVANCE,
     _start,
-    arithmetic_mode,
+    arithmetic_code,
     pack_params,
     with_impact_velocity,
 )
@@ -97,14 +98,15 @@ def _hand_over(rec: _Store, seg_start: int, contact: bool, vimp: float, on_steps
     return 0
 
 
-def _settings_vector(settings, t_bound, direction, pen_limit):
+def _settings_vector(settings, t_bound, direction, pen_limit, arith):
     """The solver settings vector (layout ``T_*``) of one segment; ``pen_limit`` is the
-    penetration bound of every accepted step [m]."""
+    penetration bound of every accepted step [m], ``arith`` the arithmetic
+    (:func:`~hipdyn.engines.kernels.arithmetic_code`)."""
     rtol = settings.rtol
     if rtol < 100 * EPS:  # scipy's validate_tol raises too-small rtol to 100 eps
         rtol = 100 * EPS
-    fast = 1.0 if arithmetic_mode() == "fma-loops" else 0.0
-    return np.array([rtol, *settings.atol, settings.max_step, t_bound, direction, fast, pen_limit], dtype=float)
+    return np.array([rtol, *settings.atol, settings.max_step, t_bound, direction, float(arith), pen_limit],
+                    dtype=float)
 
 
 #: with ``on_steps``, the step record is handed over once it holds more steps than this
@@ -206,7 +208,8 @@ def simulate_compiled(case: Case, progress=None, on_steps=None):
     y_old = np.empty(4)
     Q = np.empty((4, 4))
     work = np.empty((4, 4))
-    advance = _ADVANCE[arithmetic_mode() == "fma-loops"]
+    arith = arithmetic_code(case.solver.arithmetic)
+    advance = _ADVANCE[arith]
 
     st[S_T] = case.t_start
     ist[I_STOP] = budget.first_stop
@@ -218,10 +221,10 @@ def simulate_compiled(case: Case, progress=None, on_steps=None):
         n_segments += 1
         if mode == CONTACT:
             p = with_impact_velocity(case, p_free, v_imp)
-            tol = _settings_vector(case.solver.contact, case.t_end, -1.0, pen_limit)
+            tol = _settings_vector(case.solver.contact, case.t_end, -1.0, pen_limit, arith)
         else:
             p = p_free
-            tol = _settings_vector(case.solver.free, case.t_end, 1.0, pen_limit)
+            tol = _settings_vector(case.solver.free, case.t_end, 1.0, pen_limit, arith)
         seg_start = rec.n - 1
         grid_start = int(ist[I_GRID])
         vimp_here = v_imp if mode == CONTACT else 1.0

@@ -17,21 +17,29 @@ with the same method, step by step, as the default engine (:mod:`hipdyn.engines.
 * the uniform output grid filled from the same quartic dense output (``RkDenseOutput``)
   at the grid times inside each step, as ``t_eval`` does.
 
-The arithmetic is scipy's too, operation for operation: where scipy calls ``np.dot``
-(the stage sums ``K[:s].T @ a``, the solution and error sums, the error norm, the dense
-output's ``Q = K.T @ P`` and ``Q @ p``) this module calls ``np.dot`` on arrays of the same
-shapes and layouts, which numba hands to BLAS as numpy does; elementwise operations are
-written out in numpy's order.  BLAS kernels sum in their own order, with fused
-multiply-adds, so a plain loop would differ in the last bit, and the friction-induced
-stick-slip amplifies last-bit differences into visibly different oscillations within a few
-hundredths of a second.  With ``np.dot`` the engine reproduces the default engine bit for
-bit where numba and numpy reach the same BLAS kernels (they do on the machines measured in
-``benchmarks/RESULTS.md``; elsewhere the two engines agree to round-off per step).
+Arithmetic (``solver.arithmetic``, :func:`arithmetic_code`; compile-time constants
+``ARITH_*`` of the stepping loops, an argument of the shared helpers).
 
-Calling BLAS for 4-vectors costs more than the sums themselves, so when a self-check at
-the first run (:func:`arithmetic_mode`) finds that loops with fused multiply-adds in
-OpenBLAS's order (:func:`_bsum4` and friends) give numpy's ``np.dot`` results bit for bit on
-this machine, those loops are used instead; otherwise ``np.dot`` is.
+* ``scipy``: scipy's arithmetic, operation for operation.  Where scipy calls ``np.dot`` (the
+  stage sums ``K[:s].T @ a``, the solution and error sums, the error norm, the dense output's
+  ``Q = K.T @ P`` and ``Q @ p``) this module calls ``np.dot`` on arrays of the same shapes and
+  layouts, which numba hands to BLAS as numpy does (``ARITH_BLAS``); elementwise operations
+  are written out in numpy's order.  BLAS kernels sum in their own order, with fused
+  multiply-adds, so a plain loop differs in the last bit.  Calling BLAS for 4-vectors costs
+  more than the sums themselves, so when a self-check at the first run
+  (:func:`arithmetic_mode`) finds that loops with fused multiply-adds in OpenBLAS's order
+  (:func:`_bsum4` and friends) give numpy's ``np.dot`` results bit for bit on this machine,
+  those loops are used instead (``ARITH_FMA``).  Either way the engine reproduces the default
+  engine bit for bit where numba and numpy reach the same BLAS kernels.
+* ``fast`` (``ARITH_PLAIN``): plain multiplies and adds in stage order (:func:`_psum4`,
+  :func:`_norm4_plain`, the plain branches of the dense output), no BLAS and no self-check,
+  and the right-hand side with 1/r and 1/m hoisted (:func:`_make_rhs_vals`): one step differs
+  from scipy's by round-off.  The friction-induced stick-slip does not turn these last-bit
+  differences into different cycles: over a whole walking cycle of the article's cases a and
+  d, P_max (peak, mean), the alpha range and the contact share agree with the scipy
+  arithmetic within 1e-7 relative and the peak and mean |M| within 3.3e-4
+  (``tests/test_engine_fast.py``), as perturbing the initial state by 1e-15..1e-9 changes no
+  penetration sample by more than 0.1 % of its maximum.
 
 The planar kernels live in this one file on purpose: numba's on-disk cache
 (``cache=True``) is invalidated by the modification of the file that holds a function,
@@ -62,7 +70,7 @@ from numba.extending import intrinsic
 
 from ..model.contact import FRICTION_LAWS
 from ..model.params import Case
-from .base import CONTACT, FREE
+from .base import CONTACT, FREE, blas_core  # noqa: F401  (blas_core: the BLAS scipy's arithmetic follows)
 
 # -- layout of the parameter vector of one case (see pack_params) ------------------------
 P_M, P_C, P_RJ, P_K, P_DAMP, P_CF, P_CD, P_V0, P_XI, P_INV_V0SQ, P_G, P_INV_M = range(12)
@@ -82,7 +90,14 @@ OUT_OF_BOUNDS = -5
 S_T, S_H_ABS, S_G = 0, 1, 2
 I_GRID, I_REC, I_STEPS, I_NFEV, I_STOP = 0, 1, 2, 3, 4
 # layout of the solver settings vector tol
-T_RTOL, T_ATOL, T_MAX_STEP, T_BOUND, T_DIRECTION, T_FAST, T_PEN_LIMIT = 0, 1, 5, 6, 7, 8, 9
+T_RTOL, T_ATOL, T_MAX_STEP, T_BOUND, T_DIRECTION, T_ARITH, T_PEN_LIMIT = 0, 1, 5, 6, 7, 8, 9
+
+# the arithmetic of the sums (tol[T_ARITH], :func:`arithmetic_code`): np.dot (BLAS) as scipy
+# calls it; loops in OpenBLAS's order with FMAs (scipy's bits where the self-check passes);
+# plain loops in a fixed order (solver.arithmetic: fast)
+ARITH_BLAS, ARITH_FMA, ARITH_PLAIN = 0, 1, 2
+#: the name of each arithmetic, as datasets record it
+ARITH_NAMES = {ARITH_BLAS: "blas", ARITH_FMA: "fma-loops", ARITH_PLAIN: "plain-loops"}
 
 # scipy.integrate._ivp.rk (RK45 = Dormand-Prince 5(4)) and common
 SAFETY = 0.9
@@ -216,54 +231,75 @@ def _rhs(mode, t, y, p, out):
     out[0], out[1], out[2], out[3] = _rhs_vals(mode, t, y[0], y[1], y[2], y[3], p)
 
 
-@njit(**_JIT_INLINE)
-def _rhs_vals(mode, t, x, yy, vx, vy, p):
-    """Right-hand side (x', y', vx', vy') [m s-1, m s-2] of the state (x, yy, vx, vy)
-    [m, m s-1] (Eqs. 8-10), as a tuple (no array, no reference counting in the stepper).
+def _make_rhs_vals(FAST):
+    """The right-hand side of the steppers; ``FAST`` (compile-time) multiplies by 1 / r and
+    1 / m where the exact variant divides by r and m, as :class:`hipdyn.model.dynamics.Model`
+    does (the same equations, other roundings: ``solver.arithmetic: fast`` only)."""
 
-    Free flight: m z'' = f - m g.  Contact: F_n = K delta^1.5 (1 + h delta_dot / v_imp),
-    never negative (Eqs. 15-17); F_t = -mu(v_t) F_n with the Stribeck law (Eqs. 19-20) and
-    v_t = r alpha_dot + R_j omega (Eq. 7); force on the ball -F_n n + F_t t.
-    """
-    if mode == FREE:
-        return vx, vy, 0.0, load(t, p) * p[P_INV_M] - p[P_G]
-    m = p[P_M]
-    r = math.sqrt(x * x + yy * yy)
-    nx = x / r
-    ny = yy / r
-    delta = r - p[P_C]
-    if delta > 0.0:
-        rdot = nx * vx + ny * vy
-        fn = p[P_K] * delta * math.sqrt(delta) * (1.0 + p[P_DAMP] * rdot)
-        if fn < 0.0:
+    @njit(**_JIT_INLINE)
+    def rhs_vals(mode, t, x, yy, vx, vy, p):
+        """Right-hand side (x', y', vx', vy') [m s-1, m s-2] of the state (x, yy, vx, vy)
+        [m, m s-1] (Eqs. 8-10), as a tuple (no array, no reference counting in the stepper).
+
+        Free flight: m z'' = f - m g.  Contact: F_n = K delta^1.5 (1 + h delta_dot / v_imp),
+        never negative (Eqs. 15-17); F_t = -mu(v_t) F_n with the Stribeck law (Eqs. 19-20)
+        and v_t = r alpha_dot + R_j omega (Eq. 7); force on the ball -F_n n + F_t t.
+        """
+        if mode == FREE:
+            return vx, vy, 0.0, load(t, p) * p[P_INV_M] - p[P_G]
+        r = math.sqrt(x * x + yy * yy)
+        if FAST:
+            inv_r = 1.0 / r
+            nx = x * inv_r
+            ny = yy * inv_r
+        else:
+            nx = x / r
+            ny = yy / r
+        delta = r - p[P_C]
+        if delta > 0.0:
+            rdot = nx * vx + ny * vy
+            fn = p[P_K] * delta * math.sqrt(delta) * (1.0 + p[P_DAMP] * rdot)
+            if fn < 0.0:
+                fn = 0.0
+        else:
             fn = 0.0
-    else:
-        fn = 0.0
-    rel = nx * vy - ny * vx
-    if p[P_ALPHA_PRINTED] != 0.0:  # Eq. 13 as printed: alpha_dot carries a factor x^2
-        rel = rel * x * x
-    vt = rel + p[P_RJ] * omega(t, p)
-    a = vt if vt >= 0.0 else -vt
-    v0 = p[P_V0]
-    cf = p[P_CF]
-    cd = p[P_CD]
-    law = p[P_LAW]
-    if law == 2.0:  # coulomb_tanh
-        mu = cd * math.tanh(a / v0)
-    elif a < v0:
-        d = a - v0
-        mu = cf * (1.0 - d * d * p[P_INV_V0SQ])
-        if law == 1.0:  # stribeck_printed: times v_t, not sgn(v_t)
-            mu = mu * a
-    else:
-        mu = cd + (cf - cd) * math.exp(-p[P_XI] * (a - v0))
-    if p[P_TWICE] != 0.0:  # Eq. 19 as printed: F_t = -|mu| F_n
-        ft = -mu * fn
-    else:
-        ft = -mu * fn if vt >= 0.0 else mu * fn
-    if p[P_TRANSLATION] == 0.0:  # friction acts on the moment only
-        ft = 0.0
-    return vx, vy, (-fn * nx - ft * ny) / m, (load(t, p) - fn * ny + ft * nx) / m - p[P_G]
+        rel = nx * vy - ny * vx
+        if p[P_ALPHA_PRINTED] != 0.0:  # Eq. 13 as printed: alpha_dot carries a factor x^2
+            rel = rel * x * x
+        vt = rel + p[P_RJ] * omega(t, p)
+        a = vt if vt >= 0.0 else -vt
+        v0 = p[P_V0]
+        cf = p[P_CF]
+        cd = p[P_CD]
+        law = p[P_LAW]
+        if law == 2.0:  # coulomb_tanh
+            mu = cd * math.tanh(a / v0)
+        elif a < v0:
+            d = a - v0
+            mu = cf * (1.0 - d * d * p[P_INV_V0SQ])
+            if law == 1.0:  # stribeck_printed: times v_t, not sgn(v_t)
+                mu = mu * a
+        else:
+            mu = cd + (cf - cd) * math.exp(-p[P_XI] * (a - v0))
+        if p[P_TWICE] != 0.0:  # Eq. 19 as printed: F_t = -|mu| F_n
+            ft = -mu * fn
+        else:
+            ft = -mu * fn if vt >= 0.0 else mu * fn
+        if p[P_TRANSLATION] == 0.0:  # friction acts on the moment only
+            ft = 0.0
+        if FAST:
+            inv_m = p[P_INV_M]
+            return vx, vy, (-fn * nx - ft * ny) * inv_m, (load(t, p) - fn * ny + ft * nx) * inv_m - p[P_G]
+        m = p[P_M]
+        return vx, vy, (-fn * nx - ft * ny) / m, (load(t, p) - fn * ny + ft * nx) / m - p[P_G]
+
+    return rhs_vals
+
+
+#: the right-hand side of the scipy arithmetic and of the solve_ivp engine's compiled calls
+#: (bit for bit :class:`hipdyn.model.dynamics.Model`'s), and that of ``solver.arithmetic: fast``
+_rhs_vals = _make_rhs_vals(False)
+_rhs_vals_fast = _make_rhs_vals(True)
 
 
 @njit(**_JIT)
@@ -410,6 +446,31 @@ def _stage_blas(K, C, r, n, out):
     return out[0], out[1], out[2], out[3]
 
 
+@njit(**_JIT_INLINE)
+def _psum4(K, C, r, n):
+    """sum over j < n of K[j] C[r, j] as a 4-tuple with plain multiplies and adds, in stage
+    order (``solver.arithmetic: fast``; no BLAS, no FMA, the same bits on every machine
+    whose numba compiles IEEE double arithmetic without contraction)."""
+    a = C[r, 0]
+    y0 = K[0, 0] * a
+    y1 = K[0, 1] * a
+    y2 = K[0, 2] * a
+    y3 = K[0, 3] * a
+    for j in range(1, n):
+        a = C[r, j]
+        y0 = y0 + K[j, 0] * a
+        y1 = y1 + K[j, 1] * a
+        y2 = y2 + K[j, 2] * a
+        y3 = y3 + K[j, 3] * a
+    return y0, y1, y2, y3
+
+
+@njit(**_JIT_NO_NRT)
+def _norm4_plain(x0, x1, x2, x3):
+    """:func:`_norm` of the 4-vector (x0, x1, x2, x3) with plain multiplies and adds."""
+    return math.sqrt(x0 * x0 + x1 * x1 + x2 * x2 + x3 * x3) / 2.0
+
+
 @njit(**_JIT_NO_NRT)
 def _norm4(x0, x1, x2, x3):
     """:func:`_norm` of the 4-vector (x0, x1, x2, x3) from scalars, ddot's order (an FMA
@@ -432,17 +493,20 @@ def _norm4_blas(x0, x1, x2, x3, v):
 
 
 @njit(**_JIT)
-def _norm(x, fast):
+def _norm(x, arith):
     """scipy.integrate._ivp.common.norm: ``np.linalg.norm(x) / x.size ** 0.5`` of a
-    4-vector (norm = sqrt(x.dot(x))): :func:`_norm4` when ``fast`` (the self-check tests
-    it through here), else BLAS's ddot."""
-    if fast:
+    4-vector (norm = sqrt(x.dot(x))) in the arithmetic ``arith`` (``ARITH_*``):
+    :func:`_norm4` (the self-check tests it through here), :func:`_norm4_plain`, or
+    BLAS's ddot."""
+    if arith == ARITH_FMA:
         return _norm4(x[0], x[1], x[2], x[3])
+    if arith == ARITH_PLAIN:
+        return _norm4_plain(x[0], x[1], x[2], x[3])
     return math.sqrt(np.dot(x, x)) / 2.0
 
 
 @njit(**_JIT)
-def _select_initial_step(mode, p, t0, y0, f0, t_bound, max_step, rtol, atol, work, fast):
+def _select_initial_step(mode, p, t0, y0, f0, t_bound, max_step, rtol, atol, work, arith):
     """scipy.integrate._ivp.common.select_initial_step (error estimator order 4,
     direction +1); one right-hand-side evaluation."""
     interval_length = abs(t_bound - t0)
@@ -456,10 +520,10 @@ def _select_initial_step(mode, p, t0, y0, f0, t_bound, max_step, rtol, atol, wor
         scale[i] = atol[i] + abs(y0[i]) * rtol
     for i in range(4):
         tmp[i] = y0[i] / scale[i]
-    d0 = _norm(tmp, fast)
+    d0 = _norm(tmp, arith)
     for i in range(4):
         tmp[i] = f0[i] / scale[i]
-    d1 = _norm(tmp, fast)
+    d1 = _norm(tmp, arith)
     if d0 < 1e-5 or d1 < 1e-5:
         h0 = 1e-6
     else:
@@ -470,7 +534,7 @@ def _select_initial_step(mode, p, t0, y0, f0, t_bound, max_step, rtol, atol, wor
     _rhs(mode, t0 + h0 * 1.0, y1, p, f1)
     for i in range(4):
         tmp[i] = (f1[i] - f0[i]) / scale[i]
-    d2 = _norm(tmp, fast) / h0
+    d2 = _norm(tmp, arith) / h0
     if d1 <= 1e-15 and d2 <= 1e-15:
         h1 = _pymax(1e-6, h0 * 1e-3)
     else:
@@ -478,14 +542,16 @@ def _select_initial_step(mode, p, t0, y0, f0, t_bound, max_step, rtol, atol, wor
     return _pymin(_pymin(_pymin(100 * h0, h1), interval_length), max_step)
 
 
-def _make_rk45_step(FAST):
-    """The compiled step for one arithmetic mode (``FAST``: the FMA loops of
-    :func:`arithmetic_mode`, else BLAS), a compile-time constant: numba drops the other
-    branch, so the FMA variant calls no BLAS, allocates nothing and is compiled without
-    reference counting (``_nrt=False``: its array arguments cost no atomic updates).
-    numba caches the two closures apart (their cache key holds the captured value)."""
+def _make_rk45_step(ARITH):
+    """The compiled step for one arithmetic ``ARITH`` (``ARITH_*``), a compile-time
+    constant: numba drops the other branches, so the loop variants call no BLAS, allocate
+    nothing and are compiled without reference counting (``_nrt=False``: their array
+    arguments cost no atomic updates).  numba caches the closures apart (their cache key
+    holds the captured values, plain bools)."""
+    FMA = ARITH == ARITH_FMA
+    PLAIN = ARITH == ARITH_PLAIN
 
-    @njit(**(_JIT_NO_NRT if FAST else _JIT))
+    @njit(**(_JIT if ARITH == ARITH_BLAS else _JIT_NO_NRT))
     def rk45_step(mode, p, tol, st, y, f, K, y_old, work, ist):
         """One accepted step of scipy's ``RungeKutta._step_impl`` and ``rk_step`` for RK45
         (direction +1).
@@ -526,42 +592,57 @@ def _make_rk45_step(FAST):
             K[0, 2] = f[2]
             K[0, 3] = f[3]
             for s in range(1, 6):
-                if FAST:
+                if FMA:
                     d0, d1, d2, d3 = _bsum4(K, RK_TAB, s, s)
+                elif PLAIN:
+                    d0, d1, d2, d3 = _psum4(K, RK_TAB, s, s)
                 else:
                     d0, d1, d2, d3 = _stage_blas(K, RK_TAB, s, s, work[3])
-                k0, k1, k2, k3 = _rhs_vals(mode, t + RK_C[s] * h, y0 + d0 * h, y1 + d1 * h, y2 + d2 * h,
-                                           y3 + d3 * h, p)
+                if PLAIN:
+                    k0, k1, k2, k3 = _rhs_vals_fast(mode, t + RK_C[s] * h, y0 + d0 * h, y1 + d1 * h, y2 + d2 * h,
+                                                    y3 + d3 * h, p)
+                else:
+                    k0, k1, k2, k3 = _rhs_vals(mode, t + RK_C[s] * h, y0 + d0 * h, y1 + d1 * h, y2 + d2 * h,
+                                               y3 + d3 * h, p)
                 K[s, 0] = k0
                 K[s, 1] = k1
                 K[s, 2] = k2
                 K[s, 3] = k3
             # y_new = y + h * np.dot(K[:-1].T, B)
-            if FAST:
+            if FMA:
                 d0, d1, d2, d3 = _bsum4(K, RK_TAB, 6, 6)
+            elif PLAIN:
+                d0, d1, d2, d3 = _psum4(K, RK_TAB, 6, 6)
             else:
                 d0, d1, d2, d3 = _stage_blas(K, RK_TAB, 6, 6, work[3])
             n0 = y0 + h * d0
             n1 = y1 + h * d1
             n2 = y2 + h * d2
             n3 = y3 + h * d3
-            k0, k1, k2, k3 = _rhs_vals(mode, t + h, n0, n1, n2, n3, p)
+            if PLAIN:
+                k0, k1, k2, k3 = _rhs_vals_fast(mode, t + h, n0, n1, n2, n3, p)
+            else:
+                k0, k1, k2, k3 = _rhs_vals(mode, t + h, n0, n1, n2, n3, p)
             K[6, 0] = k0
             K[6, 1] = k1
             K[6, 2] = k2
             K[6, 3] = k3
             ist[I_NFEV] += 6
             # error norm: norm(np.dot(K.T, E) * h / scale), scale = atol + max(|y|, |y_new|) rtol
-            if FAST:
+            if FMA:
                 d0, d1, d2, d3 = _bsum4(K, RK_TAB, 7, 7)
+            elif PLAIN:
+                d0, d1, d2, d3 = _psum4(K, RK_TAB, 7, 7)
             else:
                 d0, d1, d2, d3 = _stage_blas(K, RK_TAB, 7, 7, work[3])
             e0 = d0 * h / (tol[T_ATOL] + _npmax(abs(y0), abs(n0)) * rtol)
             e1 = d1 * h / (tol[T_ATOL + 1] + _npmax(abs(y1), abs(n1)) * rtol)
             e2 = d2 * h / (tol[T_ATOL + 2] + _npmax(abs(y2), abs(n2)) * rtol)
             e3 = d3 * h / (tol[T_ATOL + 3] + _npmax(abs(y3), abs(n3)) * rtol)
-            if FAST:
+            if FMA:
                 error_norm = _norm4(e0, e1, e2, e3)
+            elif PLAIN:
+                error_norm = _norm4_plain(e0, e1, e2, e3)
             else:
                 error_norm = _norm4_blas(e0, e1, e2, e3, work[3])
             if error_norm < 1:
@@ -595,38 +676,50 @@ def _make_rk45_step(FAST):
     return rk45_step
 
 
-_rk45_step_fma = _make_rk45_step(True)
-_rk45_step_blas = _make_rk45_step(False)
+_rk45_step_blas = _make_rk45_step(ARITH_BLAS)
+_rk45_step_fma = _make_rk45_step(ARITH_FMA)
+_rk45_step_plain = _make_rk45_step(ARITH_PLAIN)
 
 
 @njit(**_JIT)
-def _dense_q(K, Q, fast):
-    """Q = K.T.dot(P) of RK45's dense output (``_dense_output_impl``); gemm's order for
-    this size is an FMA chain over the 7 stages (for 4 and 6 state components)."""
-    if fast:
+def _dense_q(K, Q, arith):
+    """Q = K.T.dot(P) of RK45's dense output (``_dense_output_impl``) in the arithmetic
+    ``arith``; gemm's order for this size is an FMA chain over the 7 stages (for 4 and 6
+    state components), the plain loops sum the stages in order."""
+    if arith == ARITH_FMA:
         for i in range(Q.shape[0]):
             for k in range(4):
                 acc = K[0, i] * RK_P[0, k]
                 for j in range(1, 7):
                     acc = _fma(K[j, i], RK_P[j, k], acc)
                 Q[i, k] = acc
+    elif arith == ARITH_PLAIN:
+        for i in range(Q.shape[0]):
+            for k in range(4):
+                acc = K[0, i] * RK_P[0, k]
+                for j in range(1, 7):
+                    acc = acc + K[j, i] * RK_P[j, k]
+                Q[i, k] = acc
     else:
         np.dot(K.T, RK_P, Q)
 
 
 @njit(**_JIT)
-def _qp(Q, pw, out, fast):
+def _qp(Q, pw, out, arith):
     """out = np.dot(Q, pw[:4]) for the powers pw (dgemv_t's order: (q0 p0 + q2 p2) + (q1 p1 + q3 p3),
-    for 4 and 6 rows)."""
-    if fast:
+    for 4 and 6 rows; the plain loops sum q0 p0 + q1 p1 + q2 p2 + q3 p3 in order)."""
+    if arith == ARITH_FMA:
         for i in range(Q.shape[0]):
             out[i] = (Q[i, 0] * pw[0] + Q[i, 2] * pw[2]) + (Q[i, 1] * pw[1] + Q[i, 3] * pw[3])
+    elif arith == ARITH_PLAIN:
+        for i in range(Q.shape[0]):
+            out[i] = Q[i, 0] * pw[0] + Q[i, 1] * pw[1] + Q[i, 2] * pw[2] + Q[i, 3] * pw[3]
     else:
         np.dot(Q, pw[:4], out)
 
 
 @njit(**_JIT)
-def _dense_eval(t, t_old, h, y_old, Q, out, pw, fast):
+def _dense_eval(t, t_old, h, y_old, Q, out, pw, arith):
     """RkDenseOutput(t_old, t_old + h, y_old, Q)(t) for a scalar t into ``out``:
     x = (t - t_old) / h, p = cumprod([x] * 4), y = h * np.dot(Q, p) + y_old."""
     x = (t - t_old) / h
@@ -634,15 +727,25 @@ def _dense_eval(t, t_old, h, y_old, Q, out, pw, fast):
     pw[1] = pw[0] * x
     pw[2] = pw[1] * x
     pw[3] = pw[2] * x
-    _qp(Q, pw, out, fast)
+    _qp(Q, pw, out, arith)
     for i in range(out.shape[0]):
         out[i] = h * out[i] + y_old[i]
 
 
 @njit(**_JIT)
-def _dense_batch(times, i0, i1, t_old, h, y_old, Q, grid_z):
+def _dense_batch(times, i0, i1, t_old, h, y_old, Q, grid_z, arith):
     """RkDenseOutput(...)(times[i0:i1]) into grid_z[i0:i1] (the ``t_eval`` call: one
-    matrix product for the batch, as numpy does)."""
+    matrix product for the batch, as numpy does; point by point with :func:`_dense_eval`'s
+    plain loops in the plain arithmetic)."""
+    if arith == ARITH_PLAIN:
+        for j in range(i0, i1):
+            x = (times[j] - t_old) / h
+            x2 = x * x
+            x3 = x2 * x
+            x4 = x3 * x
+            for i in range(grid_z.shape[1]):
+                grid_z[j, i] = h * (Q[i, 0] * x + Q[i, 1] * x2 + Q[i, 2] * x3 + Q[i, 3] * x4) + y_old[i]
+        return
     m = i1 - i0
     pw = np.empty((4, m))
     for j in range(m):
@@ -658,14 +761,14 @@ def _dense_batch(times, i0, i1, t_old, h, y_old, Q, grid_z):
 
 
 @njit(**_JIT)
-def _event_at(t, t_old, h, y_old, Q, c, tmp, fast):
-    """delta(t) on the dense output; NaN is passed through."""
-    _dense_eval(t, t_old, h, y_old, Q, tmp[0], tmp[1], fast)
+def _event_at(t, t_old, h, y_old, Q, c, tmp, arith):
+    """delta(t) on the dense output in the arithmetic ``arith``; NaN is passed through."""
+    _dense_eval(t, t_old, h, y_old, Q, tmp[0], tmp[1], arith)
     return _penetration(tmp[0], c)
 
 
 @njit(**_JIT)
-def _brentq(xa, xb, t_old, h, y_old, Q, c, tmp, fast):
+def _brentq(xa, xb, t_old, h, y_old, Q, c, tmp, arith):
     """scipy.optimize.brentq (scipy/optimize/Zeros/brentq.c) of delta on the dense
     output over [xa, xb], xtol = rtol = 4 eps, 100 iterations.
 
@@ -679,10 +782,10 @@ def _brentq(xa, xb, t_old, h, y_old, Q, c, tmp, fast):
     fblk = 0.0
     spre = 0.0
     scur = 0.0
-    fpre = _event_at(xpre, t_old, h, y_old, Q, c, tmp, fast)
+    fpre = _event_at(xpre, t_old, h, y_old, Q, c, tmp, arith)
     if fpre != fpre:
         return xpre, ROOT_NAN
-    fcur = _event_at(xcur, t_old, h, y_old, Q, c, tmp, fast)
+    fcur = _event_at(xcur, t_old, h, y_old, Q, c, tmp, arith)
     if fcur != fcur:
         return xcur, ROOT_NAN
     if fpre == 0:
@@ -729,14 +832,14 @@ def _brentq(xa, xb, t_old, h, y_old, Q, c, tmp, fast):
             xcur += scur
         else:
             xcur += delta if sbis > 0 else -delta
-        fcur = _event_at(xcur, t_old, h, y_old, Q, c, tmp, fast)
+        fcur = _event_at(xcur, t_old, h, y_old, Q, c, tmp, arith)
         if fcur != fcur:
             return xcur, ROOT_NAN
     return xcur, ROOT_NOT_CONVERGED
 
 
 @njit(**_JIT)
-def _root_past(root, t, direction, t_old, h, y_old, Q, c, tmp, fast):
+def _root_past(root, t, direction, t_old, h, y_old, Q, c, tmp, arith):
     """The event time: the Brent root ``root`` of delta on the step's dense output, moved
     onto the side the event leads to (delta > 0 after an impact, ``direction`` +1; delta < 0
     after a separation, -1) when it lies on the other side or on zero.
@@ -749,12 +852,12 @@ def _root_past(root, t, direction, t_old, h, y_old, Q, c, tmp, fast):
     strictly on its own side of delta = 0, and a sign change of delta over a step, in the
     event's direction, is the only event rule (:mod:`hipdyn.engines.base`).
     """
-    if direction * _event_at(root, t_old, h, y_old, Q, c, tmp, fast) > 0:
+    if direction * _event_at(root, t_old, h, y_old, Q, c, tmp, arith) > 0:
         return root
     step = 4 * EPS * (1.0 + abs(root))
     x = root + step
     while x < t:
-        if direction * _event_at(x, t_old, h, y_old, Q, c, tmp, fast) > 0:
+        if direction * _event_at(x, t_old, h, y_old, Q, c, tmp, arith) > 0:
             return x
         step = 2.0 * step
         x = root + step
@@ -762,21 +865,22 @@ def _root_past(root, t, direction, t_old, h, y_old, Q, c, tmp, fast):
 
 
 @njit(**_JIT)
-def _step_event(direction, g, g_new, t_old, t, y_old, K, Q, c, tmp, fast):
+def _step_event(direction, g, g_new, t_old, t, y_old, K, Q, c, tmp, arith):
     """The event test of one accepted step from ``t_old`` to ``t`` [s], with delta = ``g`` at
     its start and ``g_new`` at its end [m] (:mod:`hipdyn.engines.base`): returns
     (code, t_out, have_q).  code 1: a crossing in the segment's direction (delta from <= 0 to
     > 0 in free flight, ``direction`` +1; from >= 0 to < 0 in contact, -1), t_out the event
     time (:func:`_root_past`) and Q the step's dense output; code 0: no event, t_out = t; a
-    negative code: the root failed (ROOT_*).  Shared by the planar and spatial loops."""
+    negative code: the root failed (ROOT_*).  ``arith``: the arithmetic of the dense output
+    (``ARITH_*``).  Shared by the planar and spatial loops."""
     if not (direction * g <= 0 and direction * g_new > 0):
         return 0, t, False
     h = t - t_old
-    _dense_q(K, Q, fast)
-    root, code = _brentq(t_old, t, t_old, h, y_old, Q, c, tmp, fast)
+    _dense_q(K, Q, arith)
+    root, code = _brentq(t_old, t, t_old, h, y_old, Q, c, tmp, arith)
     if code != 0:
         return code, t, True
-    return 1, _root_past(root, t, direction, t_old, h, y_old, Q, c, tmp, fast), True
+    return 1, _root_past(root, t, direction, t_old, h, y_old, Q, c, tmp, arith), True
 
 
 @njit(**_JIT)
@@ -786,15 +890,17 @@ def _start(mode, p, tol, st, y, f, work, ist):
     _rhs(mode, st[S_T], y, p, f)
     st[S_H_ABS] = _select_initial_step(
         mode, p, st[S_T], y, f, tol[T_BOUND], tol[T_MAX_STEP], tol[T_RTOL], tol[T_ATOL:T_ATOL + 4], work,
-        tol[T_FAST] > 0,
+        int(tol[T_ARITH]),
     )
     ist[I_NFEV] += 2
     st[S_G] = _penetration(y, p[P_C])
 
 
-def _make_advance(FAST):
-    """:func:`advance` for one arithmetic mode, calling the step of that mode only (so a
-    process compiles the BLAS variant only when it uses it)."""
+def _make_advance(ARITH):
+    """:func:`advance` for one arithmetic ``ARITH`` (``ARITH_*``), calling the step of that
+    arithmetic only (so a process compiles the BLAS variant only when it uses it)."""
+    FMA = ARITH == ARITH_FMA
+    PLAIN = ARITH == ARITH_PLAIN
 
     @njit(**_JIT)
     def advance(mode, p, tol, st, ist, y, f, K, y_old, Q, work, grid, grid_z, rec_t, rec_z):
@@ -806,7 +912,7 @@ def _make_advance(FAST):
         (rec_* full), RUNNING (ist[I_STOP] steps reached: budgets and progress), or a
         failure code: OUT_OF_BOUNDS when a recorded step that ends no segment penetrates
         deeper than ``tol[T_PEN_LIMIT]`` [m] or has a state that is not finite (the step is
-        the last one recorded).  ``tol[T_FAST]`` must match the variant (:data:`_ADVANCE`).
+        the last one recorded).  ``tol[T_ARITH]`` must match the variant (:data:`_ADVANCE`).
         """
         c = p[P_C]
         t_bound = tol[T_BOUND]
@@ -815,12 +921,15 @@ def _make_advance(FAST):
         n_grid = grid.shape[0]
         cap = rec_t.shape[0]
         tmp = work[2:4]
-        fast = FAST
+        arith = ARITH
         while True:
-            # FAST is a compile-time constant: numba drops the other branch before typing
-            # (the closure captures only the bool, which keeps numba's cache key stable)
-            if FAST:
+            # FMA and PLAIN are compile-time constants: numba drops the other branches
+            # before typing (the closure captures only bools and an int, which keeps numba's
+            # cache key stable)
+            if FMA:
                 t_old = _rk45_step_fma(mode, p, tol, st, y, f, K, y_old, work, ist)
+            elif PLAIN:
+                t_old = _rk45_step_plain(mode, p, tol, st, y, f, K, y_old, work, ist)
             else:
                 t_old = _rk45_step_blas(mode, p, tol, st, y, f, K, y_old, work, ist)
             if t_old != t_old:
@@ -832,7 +941,7 @@ def _make_advance(FAST):
             g = st[S_G]
             g_new = _penetration(y, c)
             st[S_G] = g_new
-            code, t_out, have_q = _step_event(direction, g, g_new, t_old, t, y_old, K, Q, c, tmp, fast)
+            code, t_out, have_q = _step_event(direction, g, g_new, t_old, t, y_old, K, Q, c, tmp, arith)
             if code < 0:
                 return code
             active = code == 1
@@ -842,9 +951,9 @@ def _make_advance(FAST):
                 j += 1
             if j > i:
                 if not have_q:
-                    _dense_q(K, Q, fast)
+                    _dense_q(K, Q, arith)
                     have_q = True
-                _dense_batch(grid, i, j, t_old, h, y_old, Q, grid_z)
+                _dense_batch(grid, i, j, t_old, h, y_old, Q, grid_z, arith)
             ist[I_GRID] = j
             if active:
                 if t <= t_out:  # the step is not beyond the root: it stays in the record
@@ -852,7 +961,7 @@ def _make_advance(FAST):
                     rec_t[n] = t
                     rec_z[n, :] = y
                     ist[I_REC] = n + 1
-                _dense_eval(t_out, t_old, h, y_old, Q, y, tmp[1], fast)
+                _dense_eval(t_out, t_old, h, y_old, Q, y, tmp[1], arith)
                 st[S_T] = t_out
                 return EVENT
             n = ist[I_REC]
@@ -876,15 +985,32 @@ def _make_advance(FAST):
     return advance
 
 
-#: the stepping loop per arithmetic mode: True the FMA loops, False BLAS
-_ADVANCE = {True: _make_advance(True), False: _make_advance(False)}
+#: the stepping loop per arithmetic (``ARITH_*``)
+_ADVANCE = {a: _make_advance(a) for a in (ARITH_BLAS, ARITH_FMA, ARITH_PLAIN)}
 
 
 # =========================================================================================
-# arithmetic mode: FMA loops where they equal BLAS bit for bit, else BLAS
+# arithmetic: scipy's (FMA loops where they equal BLAS bit for bit, else BLAS), or plain loops
 # =========================================================================================
 
 _MODE = None
+
+#: the values of ``solver.arithmetic``
+ARITHMETIC_SETTINGS = ("scipy", "fast")
+
+
+def arithmetic_code(setting: str) -> int:
+    """The arithmetic (``ARITH_*``) of the setting ``solver.arithmetic``: ``"scipy"`` the
+    twin of scipy's sums (:func:`arithmetic_mode`: the FMA loops where the self-check
+    passes, else BLAS), ``"fast"`` the plain loops (no BLAS, no self-check) and the right-hand
+    side with hoisted divisions (:func:`_make_rhs_vals`)."""
+    if setting == "fast":
+        return ARITH_PLAIN
+    if setting == "scipy":
+        return ARITH_FMA if arithmetic_mode() == "fma-loops" else ARITH_BLAS
+    raise ValueError(f"solver.arithmetic: {setting!r} is not one of {', '.join(ARITHMETIC_SETTINGS)}")
+
+
 
 
 def arithmetic_mode() -> str:
@@ -917,16 +1043,16 @@ def _self_check(n=200, seed=20140906):
                 got = np.array(_bsum4(K, C, r, r))
                 if not np.array_equal(got, np.dot(K[:r].T, C[r, :r])):
                     return False
-        _dense_q(K, q, True)
+        _dense_q(K, q, ARITH_FMA)
         ref_q = K.T.dot(RK_P)
         if not np.array_equal(q, ref_q):
             return False
         x = rng.uniform()
         pw = np.cumprod(np.tile(x, 4))
-        _qp(ref_q, pw, out, True)
+        _qp(ref_q, pw, out, ARITH_FMA)
         if not np.array_equal(out, np.dot(ref_q, pw)):
             return False
         v = rng.normal(size=4) * 10.0 ** rng.uniform(-8, 8)
-        if _norm(v, True) != np.linalg.norm(v) / v.size**0.5:
+        if _norm(v, ARITH_FMA) != np.linalg.norm(v) / v.size**0.5:
             return False
     return True

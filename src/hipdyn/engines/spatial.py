@@ -28,8 +28,9 @@ the model's order [x, y, z, vx, vy, vz].
 
 Compiled twin.  :func:`simulate_spatial_compiled` runs the same scheme in the numba kernels of
 :mod:`hipdyn.engines.spatial_kernels` (the stepper, events and output grid; this module drives
-the segments, budgets and checks) and returns the same trajectory, bit for bit where the
-kernels' arithmetic check passes; :func:`simulate_spatial_with` runs the engine asked for
+the segments, budgets and checks) and returns the same trajectory: with ``solver.arithmetic:
+scipy`` bit for bit where the kernels' arithmetic check passes, with ``fast`` to round-off
+per step; :func:`simulate_spatial_with` runs the engine asked for
 (``compiled`` by default when numba is installed).
 """
 
@@ -348,8 +349,8 @@ def simulate_spatial_compiled(case: SpatialCase, progress=None) -> Trajectory:
     model = SpatialModel(case)
     p_free = pack_params(base)
     q = sk.pack_spatial_params(model)
-    fast = sk.arithmetic_mode() == "fma-loops"
-    start, advance = sk.kernels_for(sk.arithmetic_mode())
+    arith = sk.arithmetic_code(base.solver.arithmetic)
+    start, advance = sk.kernels_for(arith)
 
     st = np.zeros(3)
     ist = np.zeros(5, dtype=np.int64)
@@ -376,7 +377,7 @@ def simulate_spatial_compiled(case: SpatialCase, progress=None) -> Trajectory:
         seg_start = rec.n - 1
         grid_start = int(ist[I_GRID])
         vimp_here = v_imp if mode == CONTACT else 1.0
-        start(mode, p, q, tol, st, y, f, work, ist, fast)
+        start(mode, p, q, tol, st, y, f, work, ist, arith)
         if not math.isfinite(st[S_H_ABS]):  # a NaN initial step: RK45 would retry it forever
             raise SimulationError(case.name, float(rec.t[rec.n - 1]), "nan")
         while True:

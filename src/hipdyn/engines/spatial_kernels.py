@@ -15,10 +15,13 @@ bits of the planar 4-vector sums (:func:`hipdyn.engines.kernels._bsum4`, shared)
 last two it sums the stages in one fused multiply-add chain (:func:`_chain2`); the norm of a
 6-vector is an FMA chain over its components (:func:`_norm6`); K^T P and Q p are those of
 the planar kernels row for row (:func:`hipdyn.engines.kernels._dense_q`, ``_qp``, shared).
-These loops are used only when :func:`arithmetic_mode` finds them equal to numpy's results
-bit for bit on this machine (and the planar check passes), else the kernels call ``np.dot``
-as scipy does.  Either way the compiled twin computes the solve_ivp engine's numbers; on the
-machine measured in ``benchmarks/RESULTS.md`` it reproduces them bit for bit, both ways.
+With ``solver.arithmetic: scipy`` these loops are used only when :func:`arithmetic_mode`
+finds them equal to numpy's results bit for bit on this machine (and the planar check
+passes), else the kernels call ``np.dot`` as scipy does: either way the twin computes the
+solve_ivp engine's numbers, bit for bit where numba's sums match numpy's.  With
+``solver.arithmetic: fast`` the sums are plain loops in stage order (:func:`_stage6_plain`,
+:func:`_norm6_plain`, the planar dense output's plain loops): the same method, other
+roundings; the right-hand side stays :func:`_rhs6`.
 
 Shared pieces.  The load, the parameter vector (with the flexion rate), the FMA intrinsic, the
 controller's min/max, the dense output, the event root (brentq) and the planar stage sums are
@@ -46,6 +49,9 @@ from .kernels import (
     _JIT,
     _JIT_INLINE,
     _JIT_NO_NRT,
+    ARITH_BLAS,
+    ARITH_FMA,
+    ARITH_PLAIN,
     BUFFER_FULL,
     ERROR_EXPONENT,
     EVENT,
@@ -89,6 +95,7 @@ from .kernels import (
     _npmax,
     _penetration,
     _pymax,
+    _psum4,
     _pymin,
     _qp,
     _step_event,
@@ -345,6 +352,26 @@ def _norm6(x0, x1, x2, x3, x4, x5):
     return math.sqrt(s) / 2.0
 
 
+@njit(**_JIT_INLINE)
+def _pchain2(K, C, r, n):
+    """Components 4 and 5 of the stage sum with plain multiplies and adds, in stage order
+    (:func:`hipdyn.engines.kernels._psum4`)."""
+    a0 = C[r, 0]
+    y4 = K[0, 4] * a0
+    y5 = K[0, 5] * a0
+    for j in range(1, n):
+        a = C[r, j]
+        y4 = y4 + K[j, 4] * a
+        y5 = y5 + K[j, 5] * a
+    return y4, y5
+
+
+@njit(**_JIT_NO_NRT)
+def _norm6_plain(x0, x1, x2, x3, x4, x5):
+    """The spatial error norm with plain multiplies and adds."""
+    return math.sqrt(x0 * x0 + x1 * x1 + x2 * x2 + x3 * x3 + x4 * x4 + x5 * x5) / 2.0
+
+
 @njit(**_JIT)
 def _norm6_blas(v):
     """||v||_2 / 2 of a 6-vector by BLAS (ddot)."""
@@ -373,16 +400,27 @@ def _stage6_fma(K, r):
     return d0, d1, d2, d3, d4, d5
 
 
+@njit(**_JIT_INLINE)
+def _stage6_plain(K, r):
+    """The stage sum of row ``r`` as a 6-tuple with plain multiplies and adds."""
+    d0, d1, d2, d3 = _psum4(K, RK_TAB, r, r)
+    d4, d5 = _pchain2(K, RK_TAB, r, r)
+    return d0, d1, d2, d3, d4, d5
+
+
 @njit(**_JIT)
-def _norm6v(v, fast):
-    """The spatial error norm of the 6-vector ``v``: :func:`_norm6` when ``fast``, else BLAS."""
-    if fast:
+def _norm6v(v, arith):
+    """The spatial error norm of the 6-vector ``v`` in the arithmetic ``arith``
+    (``ARITH_*``): :func:`_norm6`, :func:`_norm6_plain` or BLAS."""
+    if arith == ARITH_FMA:
         return _norm6(v[0], v[1], v[2], v[3], v[4], v[5])
+    if arith == ARITH_PLAIN:
+        return _norm6_plain(v[0], v[1], v[2], v[3], v[4], v[5])
     return _norm6_blas(v)
 
 
 @njit(**_JIT)
-def _select_initial_step6(mode, p, q, t0, y0, f0, tol, work, fast):
+def _select_initial_step6(mode, p, q, t0, y0, f0, tol, work, arith):
     """The spatial engine's first step (scipy's ``select_initial_step``, order 4, with the
     spatial norm; :func:`hipdyn.engines.spatial._first_step`); one right-hand-side evaluation."""
     t_bound = tol[U_BOUND]
@@ -398,10 +436,10 @@ def _select_initial_step6(mode, p, q, t0, y0, f0, tol, work, fast):
         scale[i] = tol[U_ATOL + i] + abs(y0[i]) * rtol
     for i in range(6):
         tmp[i] = y0[i] / scale[i]
-    d0 = _norm6v(tmp, fast)
+    d0 = _norm6v(tmp, arith)
     for i in range(6):
         tmp[i] = f0[i] / scale[i]
-    d1 = _norm6v(tmp, fast)
+    d1 = _norm6v(tmp, arith)
     if d0 < 1e-5 or d1 < 1e-5:
         h0 = 1e-6
     else:
@@ -412,7 +450,7 @@ def _select_initial_step6(mode, p, q, t0, y0, f0, tol, work, fast):
     spatial_rhs_into(mode, t0 + h0 * 1.0, y1, p, q, f1)
     for i in range(6):
         tmp[i] = (f1[i] - f0[i]) / scale[i]
-    d2 = _norm6v(tmp, fast) / h0
+    d2 = _norm6v(tmp, arith) / h0
     if d1 <= 1e-15 and d2 <= 1e-15:
         h1 = _pymax(1e-6, h0 * 1e-3)
     else:
@@ -421,21 +459,23 @@ def _select_initial_step6(mode, p, q, t0, y0, f0, tol, work, fast):
 
 
 @njit(**_JIT)
-def _start6(mode, p, q, tol, st, y, f, work, ist, fast):
+def _start6(mode, p, q, tol, st, y, f, work, ist, arith):
     """A segment's solver start: f = fun(t0, y0), the first step, g = delta(y0)."""
     spatial_rhs_into(mode, st[S_T], y, p, q, f)
-    st[S_H_ABS] = _select_initial_step6(mode, p, q, st[S_T], y, f, tol, work, fast)
+    st[S_H_ABS] = _select_initial_step6(mode, p, q, st[S_T], y, f, tol, work, arith)
     ist[I_NFEV] += 2
     st[S_G] = _penetration(y, p[P_C])
 
 
-def _make_rk45_step6(FAST):
-    """The spatial step for one arithmetic mode (``FAST``: the FMA loops of
-    :func:`arithmetic_mode`, else BLAS), a compile-time constant as in
-    :func:`hipdyn.engines.kernels._make_rk45_step`; the closure captures only the bool, which
-    keeps numba's cache key stable."""
+def _make_rk45_step6(ARITH):
+    """The spatial step for one arithmetic ``ARITH`` (``ARITH_*``), compile-time constants as
+    in :func:`hipdyn.engines.kernels._make_rk45_step`; the closure captures only bools, which
+    keeps numba's cache key stable.  The right-hand side is :func:`_rhs6` in every
+    arithmetic."""
+    FMA = ARITH == ARITH_FMA
+    PLAIN = ARITH == ARITH_PLAIN
 
-    @njit(**(_JIT_NO_NRT if FAST else _JIT))
+    @njit(**(_JIT if ARITH == ARITH_BLAS else _JIT_NO_NRT))
     def rk45_step(mode, p, q, tol, st, y, f, K, y_old, work, ist):
         """One accepted step of scipy's RK45 (``_step_impl``, ``rk_step``) with the spatial
         error norm: the planar :func:`hipdyn.engines.kernels._make_rk45_step` on 6 components.
@@ -464,11 +504,13 @@ def _make_rk45_step6(FAST):
             for i in range(6):
                 K[0, i] = f[i]
             for s in range(1, 6):
-                d0, d1, d2, d3, d4, d5 = _stage6_fma(K, s) if FAST else _stage6_blas(K, s, s, work[3])
+                d0, d1, d2, d3, d4, d5 = (_stage6_fma(K, s) if FMA else _stage6_plain(K, s) if PLAIN
+                                      else _stage6_blas(K, s, s, work[3]))
                 k = _rhs6(mode, t + RK_C[s] * h, y0 + d0 * h, y1 + d1 * h, y2 + d2 * h, y3 + d3 * h,
                           y4 + d4 * h, y5 + d5 * h, p, q)
                 K[s, 0], K[s, 1], K[s, 2], K[s, 3], K[s, 4], K[s, 5] = k
-            d0, d1, d2, d3, d4, d5 = _stage6_fma(K, 6) if FAST else _stage6_blas(K, 6, 6, work[3])
+            d0, d1, d2, d3, d4, d5 = (_stage6_fma(K, 6) if FMA else _stage6_plain(K, 6) if PLAIN
+                                      else _stage6_blas(K, 6, 6, work[3]))
             n0 = y0 + h * d0
             n1 = y1 + h * d1
             n2 = y2 + h * d2
@@ -478,15 +520,18 @@ def _make_rk45_step6(FAST):
             k = _rhs6(mode, t + h, n0, n1, n2, n3, n4, n5, p, q)
             K[6, 0], K[6, 1], K[6, 2], K[6, 3], K[6, 4], K[6, 5] = k
             ist[I_NFEV] += 6
-            d0, d1, d2, d3, d4, d5 = _stage6_fma(K, 7) if FAST else _stage6_blas(K, 7, 7, work[3])
+            d0, d1, d2, d3, d4, d5 = (_stage6_fma(K, 7) if FMA else _stage6_plain(K, 7) if PLAIN
+                                      else _stage6_blas(K, 7, 7, work[3]))
             e0 = d0 * h / (tol[U_ATOL] + _npmax(abs(y0), abs(n0)) * rtol)
             e1 = d1 * h / (tol[U_ATOL + 1] + _npmax(abs(y1), abs(n1)) * rtol)
             e2 = d2 * h / (tol[U_ATOL + 2] + _npmax(abs(y2), abs(n2)) * rtol)
             e3 = d3 * h / (tol[U_ATOL + 3] + _npmax(abs(y3), abs(n3)) * rtol)
             e4 = d4 * h / (tol[U_ATOL + 4] + _npmax(abs(y4), abs(n4)) * rtol)
             e5 = d5 * h / (tol[U_ATOL + 5] + _npmax(abs(y5), abs(n5)) * rtol)
-            if FAST:
+            if FMA:
                 error_norm = _norm6(e0, e1, e2, e3, e4, e5)
+            elif PLAIN:
+                error_norm = _norm6_plain(e0, e1, e2, e3, e4, e5)
             else:
                 error_norm = _norm6_blas_of(e0, e1, e2, e3, e4, e5, work[3])
             if error_norm < 1:
@@ -511,12 +556,16 @@ def _make_rk45_step6(FAST):
     return rk45_step
 
 
-_rk45_step6_fma = _make_rk45_step6(True)
-_rk45_step6_blas = _make_rk45_step6(False)
+_rk45_step6_blas = _make_rk45_step6(ARITH_BLAS)
+_rk45_step6_fma = _make_rk45_step6(ARITH_FMA)
+_rk45_step6_plain = _make_rk45_step6(ARITH_PLAIN)
 
 
-def _make_advance6(FAST):
-    """The spatial stepping loop for one arithmetic mode, calling the step of that mode only."""
+def _make_advance6(ARITH):
+    """The spatial stepping loop for one arithmetic (``ARITH_*``), calling the step of that
+    arithmetic only."""
+    FMA = ARITH == ARITH_FMA
+    PLAIN = ARITH == ARITH_PLAIN
 
     @njit(**_JIT)
     def advance(mode, p, q, tol, st, ist, y, f, K, y_old, Q, work, grid, grid_z, rec_t, rec_z):
@@ -529,10 +578,12 @@ def _make_advance6(FAST):
         n_grid = grid.shape[0]
         cap = rec_t.shape[0]
         tmp = work[2:4]
-        fast = FAST
+        arith = ARITH
         while True:
-            if FAST:
+            if FMA:
                 t_old = _rk45_step6_fma(mode, p, q, tol, st, y, f, K, y_old, work, ist)
+            elif PLAIN:
+                t_old = _rk45_step6_plain(mode, p, q, tol, st, y, f, K, y_old, work, ist)
             else:
                 t_old = _rk45_step6_blas(mode, p, q, tol, st, y, f, K, y_old, work, ist)
             if t_old != t_old:
@@ -544,7 +595,7 @@ def _make_advance6(FAST):
             g = st[S_G]
             g_new = _penetration(y, c)
             st[S_G] = g_new
-            code, t_out, have_q = _step_event(direction, g, g_new, t_old, t, y_old, K, Q, c, tmp, fast)
+            code, t_out, have_q = _step_event(direction, g, g_new, t_old, t, y_old, K, Q, c, tmp, arith)
             if code < 0:
                 return code
             active = code == 1
@@ -554,9 +605,9 @@ def _make_advance6(FAST):
                 j += 1
             if j > i:
                 if not have_q:
-                    _dense_q(K, Q, fast)
+                    _dense_q(K, Q, arith)
                     have_q = True
-                _dense_batch(grid, i, j, t_old, h, y_old, Q, grid_z)
+                _dense_batch(grid, i, j, t_old, h, y_old, Q, grid_z, arith)
             ist[I_GRID] = j
             if active:
                 if t <= t_out:
@@ -565,7 +616,7 @@ def _make_advance6(FAST):
                     for k in range(6):
                         rec_z[n, k] = y[k]
                     ist[I_REC] = n + 1
-                _dense_eval(t_out, t_old, h, y_old, Q, y, tmp[1], fast)
+                _dense_eval(t_out, t_old, h, y_old, Q, y, tmp[1], arith)
                 st[S_T] = t_out
                 return EVENT
             n = ist[I_REC]
@@ -585,8 +636,8 @@ def _make_advance6(FAST):
     return advance
 
 
-#: the spatial stepping loop per arithmetic mode: True the FMA loops, False BLAS
-_ADVANCE6 = {True: _make_advance6(True), False: _make_advance6(False)}
+#: the spatial stepping loop per arithmetic (``ARITH_*``)
+_ADVANCE6 = {a: _make_advance6(a) for a in (ARITH_BLAS, ARITH_FMA, ARITH_PLAIN)}
 
 
 # =========================================================================================
@@ -621,12 +672,12 @@ def _self_check(n=200, seed=20140907):
                 got = np.array(_bsum4(K, C, r, r) + _chain2(K, C, r, r))
                 if not np.array_equal(got, np.dot(K[:r].T, C[r, :r])):
                     return False
-        _dense_q(K, q, True)
+        _dense_q(K, q, ARITH_FMA)
         ref_q = K.T.dot(RK_P)
         if not np.array_equal(q, ref_q):
             return False
         pw = np.cumprod(np.tile(rng.uniform(), 4))
-        _qp(ref_q, pw, out, True)
+        _qp(ref_q, pw, out, ARITH_FMA)
         if not np.array_equal(out, np.dot(ref_q, pw)):
             return False
         v = rng.normal(size=6) * 10.0 ** rng.uniform(-8, 8, size=6)
@@ -635,10 +686,19 @@ def _self_check(n=200, seed=20140907):
     return True
 
 
-def kernels_for(mode: str):
-    """(start, advance) of the arithmetic ``mode`` (:func:`arithmetic_mode`); ``start`` takes
-    the mode as its last argument."""
-    return _start6, _ADVANCE6[mode == "fma-loops"]
+def arithmetic_code(setting: str) -> int:
+    """The arithmetic (``ARITH_*``) of the setting ``solver.arithmetic`` for the spatial twin:
+    ``"scipy"`` the FMA loops where :func:`arithmetic_mode` finds them equal to numpy's sums,
+    else BLAS; ``"fast"`` the plain loops."""
+    if setting == "scipy":
+        return ARITH_FMA if arithmetic_mode() == "fma-loops" else ARITH_BLAS
+    return _planar.arithmetic_code(setting)
+
+
+def kernels_for(arith: int):
+    """(start, advance) of the arithmetic ``arith`` (:func:`arithmetic_code`); ``start`` takes
+    the arithmetic as its last argument."""
+    return _start6, _ADVANCE6[arith]
 
 
 

@@ -17,7 +17,7 @@ import xarray as xr
 from ..analysis.checks import run_checks
 from ..analysis.peaks import PeakAccumulator, alpha_bin_statistics, peaks
 from ..analysis.spectra import GAIT_PHASES, dominant_frequencies
-from ..engines.base import EVENT_NAMES, Trajectory
+from ..engines.base import EVENT_NAMES, Trajectory, arithmetic_used, blas_core
 from ..model.dynamics import Model
 from .provenance import CONTACT_FLAGS, TIME_ATTRS, global_attributes, iso_duration, set_content_types, sha256
 
@@ -162,6 +162,9 @@ def to_dataset(traj: Trajectory, analysis: dict | None = None, spectra: bool = T
         "case_config_yaml": case.config_yaml,
         "case_config_sha256": fingerprint,
         "engine": case.solver.engine,
+        # the sums' arithmetic actually used and the BLAS that scipy's follows
+        "arithmetic": arithmetic_used(case.solver),
+        "blas_core": blas_core(),
         "wall_time_s": float(traj.wall_time),
         "n_segments": int(traj.n_segments),
     })

@@ -27,6 +27,7 @@ PER_CASE_ATTRIBUTES = {
     "case_config_yaml": "the case's configuration (YAML)",
     "case_config_sha256": "SHA-256 of the case's configuration",
     "engine": "integration engine",
+    "arithmetic": "arithmetic of the integrator's sums",
     "wall_time_s": "wall time of the simulation [s]",
     "n_segments": "integration segments (free flight and contact)",
     "source": "software and integration method",

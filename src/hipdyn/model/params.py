@@ -236,6 +236,9 @@ class Solver:
     ``engine``: ``"solve_ivp"`` or ``"compiled"``; ``method``: the Runge-Kutta pair of the
     solve_ivp engine, ``"RK45"`` (Dormand-Prince 5(4), scipy's) or ``"RKF45"`` (Fehlberg
     4(5) with the article's step halving); the compiled engine is RK45 only.
+    ``arithmetic``: the compiled engines' sums, ``"scipy"`` (the twin of scipy's, bit for bit
+    where the machine allows) or ``"fast"`` (plain loops: scipy's method, other roundings);
+    the solve_ivp engine always computes scipy's.
     """
 
     engine: str
@@ -245,6 +248,7 @@ class Solver:
     max_wall_time: float
     max_penetration_fraction: float
     method: str = "RK45"
+    arithmetic: str = "scipy"
 
 
 @dataclass(frozen=True)
