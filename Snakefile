@@ -52,6 +52,7 @@ include: "workflow/rules/spatial.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/archive.smk"
 include: "workflow/rules/studies.smk"
+include: "workflow/rules/calibration.smk"
 
 
 # (the per-figure and per-study target rules are local too: `localrule: True` where they

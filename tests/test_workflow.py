@@ -98,7 +98,8 @@ def test_dry_run_all_lists_every_expected_job(tmp_path, cfg_real):
     }
     assert jobs["spatial_case"] == ["results/spatial_cases/fig08a.nc"] and runs == 1
     assert simulated_cases(jobs) == set(cfg_real.case_names)
-    assert len(cfg_real.case_names) == 11
+    # the article's 11 cases, and those of Figs. 10 and 11 under the printed Eq. 13 for the report
+    assert len(cfg_real.case_names) == 13
     assert sorted(Path(p).stem for p in jobs["figure"]) == FIGURES
     assert jobs["report"] == ["results/report/reproduction.html"]
 

@@ -31,7 +31,7 @@ import yaml
 from .analysis import calibration as cal
 from .config import Config
 from .config.loading import load_config
-from .config.schema import deep_merge
+from .config.schema import ConfigError, deep_merge
 from .engines.base import SimulationError
 from .engines.driver import simulate
 from .model.dynamics import Model
@@ -463,3 +463,39 @@ def profile_table(datasets: dict[str, xr.Dataset], axis: str) -> str:
         p = ds[f"profile_{axis}"].values
         lines.append(f"| {name} | " + " | ".join("failed" if not np.isfinite(v) else f"{math.log10(v):.2f}" for v in p) + " |")
     return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    """``python -m hipdyn.calibrate``: one reading's calibration into one NetCDF file (the
+    workflow's rule ``calibration_reading``)."""
+    import argparse
+    import sys
+
+    ap = argparse.ArgumentParser(prog="python -m hipdyn.calibrate", description="Fit v0 and xi to Table 2 for one reading")
+    ap.add_argument("reading", help=f"one of {', '.join(READINGS)}, or NAME_load_linear for the same reading under a "
+                                    "piecewise-linear load through the ISO control points")
+    ap.add_argument("--config", default="config/config.yaml")
+    ap.add_argument("--out", required=True, help="the NetCDF file to write")
+    ap.add_argument("--workers", type=int, default=1)
+    args = ap.parse_args(argv)
+    base, linear = (args.reading[: -len("_load_linear")], True) if args.reading.endswith("_load_linear") else (args.reading, False)
+    try:
+        if base not in READINGS:
+            raise cal.CalibrationError(f"reading: {args.reading!r} is not one of {', '.join(READINGS)} (or NAME_load_linear)")
+        cfg = load_config(args.config)
+        iso = piecewise_linear_load(cfg.data["iso14242"]) if linear else None
+        ds = calibrate_reading(cfg.data, base, READINGS[base], iso14242=iso, workers=args.workers)
+    except (cal.CalibrationError, ConfigError) as exc:
+        print(f"hipdyn calibrate: error: {exc}", file=sys.stderr)
+        return 1
+    ds.attrs["reading"] = args.reading
+    path = Path(args.out)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")
+    ds.to_netcdf(tmp)
+    tmp.replace(path)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -430,6 +430,42 @@ def variants_html(ds) -> str:
             "claim under every variant.</p>" + table)
 
 
+def claims_at_fit_html(points, calibrations: dict) -> str:
+    """The claims at the v0 and xi fitted to Table 2 (``results/calibration/claims_at_fit.nc``,
+    :mod:`hipdyn.claims_at_fit`), one row per point: the reading, the point (the refined fit
+    or a grid point of the valley), the set of (v0, xi) that Table 2 leaves open (from the
+    reading's calibration dataset in ``calibrations``), the RMS of P_dyn/P_qs over the six rows
+    at the point, the claims score and the numbers and verdicts of C5, C8 and C10."""
+    rows = []
+    for i in range(points.sizes["point"]):
+        p = points.isel(point=i)
+        reading, kind = str(p["reading"].values), str(p["kind"].values)
+        cal = calibrations.get(reading)
+        v0, xi = float(p["v0"]), float(p["xi"])
+        rms, open_set = math.nan, "&ndash;"
+        if cal is not None:
+            a = cal.attrs
+            has_xi = bool(a.get("fit_xi", 1))
+            open_set = (f"v<sub>0</sub> {a['valley_v0_low']:.2g}&ndash;{a['valley_v0_high']:.2g} m/s"
+                        + (f", &xi; {a['valley_xi_low']:.2g}&ndash;{a['valley_xi_high']:.2g} s/m" if has_xi else "")
+                        + (" (valley)" if a.get("valley_is_valley") else ""))
+            if kind == "fit":
+                rms = float(a["fit_rms"])
+            else:
+                m = float(cal["misfit"].sel(v0=v0, xi=xi, method="nearest"))
+                rms = math.sqrt(m / cal.sizes["row"])
+        cells = [esc(reading), esc(kind), f"{v0:.3g}", f"{xi:.3g}" if cal is None or cal.attrs.get("fit_xi", 1) else "unused",
+                 open_set, fmt(rms, 2), f"{float(p['score']):g}"]
+        for c in ("C5", "C8", "C10"):
+            cells.append(f"{fmt(float(p['value'].sel(claim=c)), 3)} {_verdict(str(p['verdict'].sel(claim=c).values))}")
+        if str(p["failure"].values):
+            cells[-1] += f" <small>({esc(str(p['failure'].values)[:120])})</small>"
+        rows.append(cells)
+    return html_table(["reading", "point", "v<sub>0</sub> [m/s]", "&xi; [s/m]", "what Table 2 leaves open",
+                       "RMS of P<sub>dyn</sub>/P<sub>qs</sub>", "claims score (of 12)", "C5", "C8", "C10"], rows,
+                      "claims-at-fit")
+
+
 # ---------------------------------------------------------------------------------------
 # beyond the article: the spatial model, wear and the wear study
 # ---------------------------------------------------------------------------------------

@@ -13,6 +13,7 @@ from snakemake.exceptions import WorkflowError
 
 import hipdyn
 from hipdyn import sources
+from hipdyn.calibrate import READINGS as CALIBRATE_READINGS
 from hipdyn.config import ConfigError, load_config
 from hipdyn.config.schema import SCHEMA_PATH
 from hipdyn.io.archive import archive_name
@@ -148,7 +149,14 @@ STUDY_GATHER_CODE = code_of("hipdyn.config", "hipdyn.io.study_dataset", "hipdyn.
 # the figure notebooks (figNN, study_<name>) import figures/ and the config loader
 FIGURE_CODE = code_of("hipdyn.config", "hipdyn.figures.article", "hipdyn.figures.studies")
 # notebooks/report.ipynb imports the figure code, the report's HTML pieces and the tables
-REPORT_CODE = code_of("hipdyn.config", "hipdyn.figures.article", "hipdyn.report", "hipdyn.analysis.tables")
+REPORT_CODE = code_of(
+    "hipdyn.config",
+    "hipdyn.figures.article",
+    "hipdyn.report",
+    "hipdyn.analysis.tables",
+    "hipdyn.analysis.readings",
+    "hipdyn.figures.readings",
+)
 
 FIGURE_NOTEBOOK_SOURCE = workflow_source("notebooks/{fig}.ipynb")
 REPORT_NOTEBOOK_SOURCE = workflow_source("notebooks/report.ipynb")
@@ -219,6 +227,17 @@ def input_cases_dir(wildcards, input):
 def input_results_dir(wildcards, input):
     """The results folder (parent of inputs/) a job reads (`hipdyn archive --results`)."""
     return os.path.dirname(os.path.dirname(input.inputs))
+
+
+# ---------------------------------------------------------------------------------------
+# the calibration of v0 and xi on Table 2 (workflow/rules/calibration.smk)
+# ---------------------------------------------------------------------------------------
+#: the readings the calibration fits (hipdyn.calibrate.READINGS); each also runs as
+#: READING_load_linear, under a piecewise-linear load through the ISO control points
+CALIBRATION_READINGS = list(CALIBRATE_READINGS)
+CALIBRATION_CODE = code_of("hipdyn.calibrate")
+CLAIMS_AT_FIT_CODE = code_of("hipdyn.claims_at_fit")
+CLAIMS_AT_FIT_NC = "results/calibration/claims_at_fit.nc"
 
 
 # ---------------------------------------------------------------------------------------
