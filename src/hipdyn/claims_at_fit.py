@@ -166,3 +166,19 @@ def main(argv=None) -> int:
 
 if __name__ == "__main__":
     sys.exit(main())
+
+
+def markdown_table(points: xr.Dataset) -> str:
+    """The claims at the fits as the Markdown table of docs/calibration.md: per point the
+    reading, the point, v0, xi, the claims score, the verdicts of C1-C12 (S supported,
+    P partly, C contradicted, - not evaluated) and the numbers of C5, C8 and C10."""
+    short = {"supported": "S", "partly supported": "P", "contradicted": "C"}
+    lines = ["| reading | point | v0 [m/s] | xi [s/m] | score | " + " ".join(CLAIM_IDS) + " | C5 | C8 | C10 [%] |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for i in range(points.sizes["point"]):
+        p = points.isel(point=i)
+        verdicts = "".join(short.get(str(v), "-") for v in p["verdict"].values)
+        nums = " | ".join(f"{float(p['value'].sel(claim=c)):.3g}" for c in ("C5", "C8", "C10"))
+        lines.append(f"| {p['reading'].values} | {p['kind'].values} | {float(p['v0']):.3g} | {float(p['xi']):.3g} | "
+                     f"{float(p['score']):g} | {verdicts} | {nums} |")
+    return "\n".join(lines)
