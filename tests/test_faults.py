@@ -315,17 +315,29 @@ def test_repeatable_across_processes(tmp_path, config_data):
     assert different <= {"wall_time_s", "date_created", "history"}, different
 
 
+#: the child of the Ctrl-C test: says "started" once its modules are loaded, then runs the
+#: command as ``hipdyn`` does
+_STARTED_THEN_RUN = ("import sys; from hipdyn.cli import main; print('started', file=sys.stderr, flush=True); "
+                     "sys.exit(main(sys.argv[1:]))")
+
+
 def test_ctrl_c_ends_with_one_line_and_status_130(tmp_path):
-    """SIGINT during `hipdyn run`: one line on stderr, exit status 130, no file written."""
+    """SIGINT during `hipdyn run`: one line on stderr, exit status 130, no file written.  The
+    signal is sent only after the child said it started (its imports can take many seconds on
+    a loaded machine), and 1 s later, while the case integrates (a full cycle takes 15-30 s)."""
     out = tmp_path / "a.nc"
     proc = subprocess.Popen(
-        [sys.executable, "-m", "hipdyn", "run", "fig08a", "--out", str(out), "--quiet"], cwd=ROOT,
+        [sys.executable, "-c", _STARTED_THEN_RUN, "run", "fig08a", "--out", str(out), "--quiet"], cwd=ROOT,
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),  # a background runner may ignore SIGINT
     )
-    time.sleep(3.0)  # imports done, integrating (a full cycle takes 15-30 s)
-    proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=60)
+    try:
+        assert proc.stderr.readline() == "started\n"
+        time.sleep(1.0)
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=300)
+    finally:
+        proc.kill()
     assert proc.returncode == 130, err
     assert err.strip().splitlines() == ["hipdyn: interrupted (run)"]
     assert not out.exists() and not list(tmp_path.glob(".a.nc.*"))

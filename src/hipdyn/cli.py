@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import errno
 import math
 import os
 import signal
@@ -22,7 +23,8 @@ from pathlib import Path
 
 from . import __version__
 from .config import ConfigError, load_config
-from .config.resources import MAX_OUTPUT_SAMPLES
+from .config.resources import (MAX_OUTPUT_SAMPLES, WEAR_CONTACT_MAX_STEP_S, WEAR_OUTPUT_STEP_S,
+                               check_wear_resources)
 from .io.atomic import OutputError, check_output, writing
 from .io.provenance import ProvenanceError
 
@@ -371,6 +373,12 @@ def _os_error_line(exc: OSError) -> str:
     """One line for an OS error: the path(s) and the reason."""
     paths = " -> ".join(repr(os.fsdecode(f)) for f in (exc.filename, exc.filename2) if f is not None)
     reason = exc.strerror or str(exc) or type(exc).__name__
+    if exc.errno == errno.EFBIG:
+        from .io.atomic import file_size_limit
+
+        limit = file_size_limit()
+        reason = "the file size limit of this process (ulimit -f" + (f", {limit / 1e6:.3g} MB)" if limit else ")")
+        reason += " was reached"
     return f"{paths}: {reason}" if paths else reason
 
 
@@ -395,8 +403,27 @@ def _cmd_path(args):
     return 0
 
 
+def finite_float(text: str) -> float:
+    """argparse type of every real-valued option: a finite number (``inf``, ``nan`` and
+    ``1e999`` are refused: they would pass the range checks or be printed as results)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text[:80]!r} is not a number") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"{text[:80]!r} is not a finite number")
+    return value
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse's parser, but a wrong argument is one line (the usage is ``--help``'s)."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message} ({self.prog} --help shows the usage)\n")
+
+
 def build_parser():
-    p = argparse.ArgumentParser(
+    p = _Parser(
         prog="hipdyn", description="Dynamics of artificial hip joints (Askari et al. 2014). "
         "Start with 'hipdyn init DIR': a project folder with the article's configuration and a "
         "Snakefile that runs the installed pipeline.")
@@ -466,7 +493,7 @@ def build_parser():
     pi = sub.add_parser("inputs", help="write the ISO 14242-1 load and kinematics over one cycle (NetCDF)")
     pi.add_argument("--config", default=DEFAULT_CONFIG, help=CONFIG_HELP)
     pi.add_argument("--out", default="results/inputs/iso14242_1.nc", help="output NetCDF path (default %(default)s)")
-    pi.add_argument("--step-s", type=float, default=1.0e-3, help="sample step [s] (default 0.001)")
+    pi.add_argument("--step-s", type=finite_float, default=1.0e-3, help="sample step [s] (default 0.001)")
     pi.set_defaults(func=_cmd_inputs)
     p1 = sub.add_parser("table1", help="write Table 1 (material and geometric inputs) as CSV")
     p1.add_argument("--config", default=DEFAULT_CONFIG, help=CONFIG_HELP)
@@ -493,25 +520,25 @@ def build_parser():
     pw.add_argument("case", help="the case of the configuration to run in 3-D (see hipdyn list)")
     pw.add_argument("--config", default=DEFAULT_CONFIG, help=CONFIG_HELP)
     pw.add_argument("--couple", default="ceramic_on_ceramic", help="bearing couple (hipdyn.model.materials.COUPLES)")
-    pw.add_argument("--wear-factor", type=float, default=None, help="k [mm3 N-1 m-1] (default: the couple's)")
-    pw.add_argument("--head-diameter-mm", type=float, default=40.0, help="head diameter [mm] (default %(default)s)")
+    pw.add_argument("--wear-factor", type=finite_float, default=None, help="k [mm3 N-1 m-1] (default: the couple's)")
+    pw.add_argument("--head-diameter-mm", type=finite_float, default=40.0, help="head diameter [mm] (default %(default)s)")
     pw.add_argument("--cycles", type=int, default=3, help="walking cycles to run, the last one is the steady one "
                                                          "(default %(default)s)")
-    pw.add_argument("--contact-max-step-s", type=float, default=1e-5,
+    pw.add_argument("--contact-max-step-s", type=finite_float, default=WEAR_CONTACT_MAX_STEP_S,
                     help="largest solver step in contact [s] (default %(default)s)")
-    pw.add_argument("--output-step-s", type=float, default=1e-4,
+    pw.add_argument("--output-step-s", type=finite_float, default=WEAR_OUTPUT_STEP_S,
                     help="step of the output grid [s] (default %(default)s)")
     pw.add_argument("--results", default="results", help="results folder (spatial/ and wear/ below it)")
     pw.add_argument("--gait-csv", default=None,
                     help="a walking cycle as data (time_s, fe_deg, aa_deg, ie_deg, fx_N, fy_N, fz_N; docs/spatial.md) "
                          "in place of the ISO 14242-1 rotations and load")
-    pw.add_argument("--cup-inclination-deg", type=float, default=0.0,
+    pw.add_argument("--cup-inclination-deg", type=finite_float, default=0.0,
                     help="cup inclination [deg], 0-80: the pole tilts laterally (default %(default)s)")
-    pw.add_argument("--cup-anteversion-deg", type=float, default=0.0,
+    pw.add_argument("--cup-anteversion-deg", type=finite_float, default=0.0,
                     help="cup anteversion [deg], -30-60: then posteriorly (default %(default)s)")
     pw.add_argument("--engine", choices=("compiled", "solve_ivp"), default=None,
                     help="spatial engine: the numba twin or scipy's solve_ivp (default: compiled when numba is installed)")
-    pw.add_argument("--radial-clearance-um", type=float, default=None,
+    pw.add_argument("--radial-clearance-um", type=finite_float, default=None,
                     help="radial clearance c [um] (default: the couple's, hipdyn.model.materials.COUPLES)")
     pw.add_argument("--wear-out", default=None, help="the wear dataset to write (default RESULTS/wear/CASE.nc)")
     pw.add_argument("--spatial-out", default=None, help="the trajectory to write (default RESULTS/spatial/CASE.nc)")
@@ -614,11 +641,13 @@ def _cmd_wear(args):
                           "[mm3 N-1 m-1]")
     if not args.cycles >= 2:
         raise ConfigError(f"--cycles: {args.cycles!r} must be >= 2 (the last two are compared)")
-    if not args.head_diameter_mm > 0:
-        raise ConfigError(f"--head-diameter-mm: {args.head_diameter_mm!r} must be > 0")
     for key in ("contact_max_step_s", "output_step_s"):
         if not getattr(args, key) > 0:
             raise ConfigError(f"--{key.replace('_', '-')}: {getattr(args, key)!r} must be > 0")
+    check_wear_resources(args.cycles, base.cycle.period, args.output_step_s, args.contact_max_step_s,
+                         ("--cycles", "--output-step-s", "--contact-max-step-s"), _free_bytes(Path(args.results)))
+    if not args.head_diameter_mm > 0:
+        raise ConfigError(f"--head-diameter-mm: {args.head_diameter_mm!r} must be > 0")
     if args.radial_clearance_um is not None and not 0 < args.radial_clearance_um <= 1000:
         raise ConfigError(f"--radial-clearance-um: {args.radial_clearance_um!r} must be in (0, 1000] (um)")
     for key, lo, hi in (("cup_inclination_deg", 0.0, 80.0), ("cup_anteversion_deg", -30.0, 60.0)):
@@ -658,11 +687,27 @@ def _cmd_wear(args):
                          f"wear {args.case}")
     wear = wear_dataset(r, attrs, f"wear {args.case}")
     out = Path(args.results)
-    write_netcdf(ds, Path(args.spatial_out) if args.spatial_out else out / "spatial" / f"{args.case}.nc")
-    write_netcdf(wear, Path(args.wear_out) if args.wear_out else out / "wear" / f"{args.case}.nc")
+    spatial_out = check_output(Path(args.spatial_out) if args.spatial_out else out / "spatial" / f"{args.case}.nc")
+    wear_out = check_output(Path(args.wear_out) if args.wear_out else out / "wear" / f"{args.case}.nc")
+    with writing(spatial_out, wear_out):
+        write_netcdf(ds, spatial_out)
+        write_netcdf(wear, wear_out)
     print(f"{args.case} ({args.couple}): {r['volume_per_million'] * 1e9:.4g} mm3 per million cycles "
           f"(cycle {r['steady_cycle']}, change from the previous cycle {r['settling']:.2%}); wall {traj.wall_time:.1f} s")
     return 0
+
+
+def _free_bytes(folder: Path) -> float | None:
+    """Free bytes on the file system of ``folder`` (or of its nearest existing parent)."""
+    import shutil
+
+    for f in (folder, *folder.absolute().parents):
+        if f.exists():
+            try:
+                return float(shutil.disk_usage(f).free)
+            except OSError:
+                return None
+    return None
 
 
 def _cmd_spatial_case(args):
@@ -696,7 +741,8 @@ def _cmd_spatial_case(args):
              "blas_core": blas_core(),
              "motion": "ISO 14242-1 (config iso14242 and ISO_MOTION)"}
     out = check_output(Path(args.out) if args.out else Path(MANUAL_RESULTS) / "spatial_cases" / f"{args.case}.nc")
-    write_netcdf(spatial_dataset(traj, d, attrs, f"case {args.case} as configured", f"spatial-case {args.case}"), out)
+    with writing(out):
+        write_netcdf(spatial_dataset(traj, d, attrs, f"case {args.case} as configured", f"spatial-case {args.case}"), out)
     print(f"{args.case}: spatial, {traj.n_steps} steps, wall {traj.wall_time:.1f} s -> {out}")
     return 0
 
@@ -749,7 +795,9 @@ def _cmd_wear_study(args):
         ds = wear_study_dataset(cfg, read_chunks(cfg, files))
     except ValueError as exc:
         raise InputError(f"{args.chunks}: {exc}") from None
-    write_netcdf(ds, args.out)
+    out = check_output(Path(args.out))
+    with writing(out):
+        write_netcdf(ds, out)
     print(f"wear study: {len(ws.points)} points -> {args.out}")
     return 0
 
@@ -757,6 +805,17 @@ def _cmd_wear_study(args):
 def _cmd_wear_study_figure(args):
     """Draw the wear study's figure (:func:`hipdyn.figures.wear.plot_wear_study`)."""
     return _draw_dataset_figure("study", args.study, "plot_wear_study", args)
+
+
+#: what each figure of :func:`_draw_dataset_figure` reads: variables, attributes, the command
+#: that writes such a dataset
+FIGURE_INPUTS = {
+    "plot_wear": (("depth_per_cycle", "polar", "azimuth", "volume_per_cycle", "cycle"),
+                  ("steady_cycle", "couple", "volume_per_million_cycles_mm3"), "hipdyn wear"),
+    "plot_spatial": (("time", "position", "moment"), (), "hipdyn wear or hipdyn spatial-case"),
+    "plot_wear_study": (("head_diameter", "couple", "load_sliding_per_cycle", "wear_volume_per_million_cycles",
+                         "peak_p_max", "peak_abs_moment"), (), "hipdyn wear-study"),
+}
 
 
 def _draw_dataset_figure(key: str, name: str, plot: str, args):
@@ -770,7 +829,16 @@ def _draw_dataset_figure(key: str, name: str, plot: str, args):
     path = Path(name)
     if not path.is_file():
         raise ConfigError(f"{key}: {name!r}: no such file")
-    with xr.open_dataset(path) as ds:
+    try:
+        ds = xr.open_dataset(path)
+    except (OSError, ValueError) as exc:
+        raise InputError(f"{name!r}: not a NetCDF dataset ({(str(exc).splitlines() or [type(exc).__name__])[0][:80]})") from None
+    with ds:
+        variables, attrs, writer = FIGURE_INPUTS[plot]
+        missing = [v for v in variables if v not in ds.variables] + [a for a in attrs if a not in ds.attrs]
+        if missing:
+            raise InputError(f"{name!r}: not a {key} dataset ({writer} writes one): it lacks {missing[0]!r}"
+                             + (f" and {len(missing) - 1} more" if len(missing) > 1 else ""))
         fig = getattr(figures, plot)(ds.load())
     save_figure(fig, args.png, args.pdf)
     return 0
@@ -821,12 +889,79 @@ def _terminating_signals():
             signal.signal(sig, handler)
 
 
+class _Interrupts:
+    """SIGINT in the main thread: the first raises KeyboardInterrupt (as Python's own handler
+    does), a second while the first is being handled is ignored, so that the one line and
+    status 130 cannot be cut short by a repeated Ctrl-C."""
+
+    def __init__(self):
+        self.seen = False
+
+    def __call__(self, signum, frame):
+        if self.seen:
+            return
+        self.seen = True
+        raise KeyboardInterrupt
+
+    @contextlib.contextmanager
+    def installed(self):
+        try:
+            previous = signal.signal(signal.SIGINT, self)
+        except ValueError:  # not the main thread
+            yield
+            return
+        try:
+            yield
+        finally:
+            signal.signal(signal.SIGINT, previous)
+
+
+@contextlib.contextmanager
+def _held_runtime_warnings(held: list):
+    """numpy's RuntimeWarnings (overflow, invalid value, ...) of a command go to ``held``
+    instead of stderr; other warnings are shown as usual."""
+    import warnings
+
+    show = warnings.showwarning
+
+    def hold(message, category, filename, lineno, file=None, line=None):
+        if issubclass(category, RuntimeWarning):
+            held.append(f"{message} ({Path(filename).name}:{lineno})")
+        else:
+            show(message, category, filename, lineno, file, line)
+
+    with warnings.catch_warnings():
+        warnings.showwarning = hold
+        yield
+
+
 def main(argv=None):
-    args = build_parser().parse_args(argv)
-    if _no_configuration_here(args):
-        return 2
-    with _terminating_signals():
-        return _run(args)
+    """Run one command; returns its exit status (module notes).  A RuntimeWarning raised by a
+    command that fails is dropped (the one-line error says what went wrong); one raised by a
+    command that succeeds is printed after it, one line each."""
+    interrupts = _Interrupts()
+    command = "hipdyn"
+    held: list[str] = []
+    with interrupts.installed():
+        try:
+            args = build_parser().parse_args(argv)
+            command = args.command
+            if _no_configuration_here(args):
+                return 2
+            with _terminating_signals(), _held_runtime_warnings(held):
+                rc = _run(args)
+        except KeyboardInterrupt:  # outside the command itself (parsing, the handlers' set-up)
+            rc = _interrupted(command)
+        if rc == 0:
+            for line in dict.fromkeys(held):
+                print(f"hipdyn: warning: {line}", file=sys.stderr)
+    return rc
+
+
+def _interrupted(command: str) -> int:
+    """Ctrl-C: one line and the shell's status for SIGINT; atomic writes leave no partial file."""
+    print(f"hipdyn: interrupted ({command})", file=sys.stderr)
+    return 130
 
 
 def _run(args):
@@ -847,9 +982,7 @@ def _run(args):
               f"pip install 'hipdyn[{extra}]', or run with solver.engine: solve_ivp", file=sys.stderr)
         return 1
     except KeyboardInterrupt:
-        # Ctrl-C: one line and the shell's status for SIGINT; atomic writes leave no partial file
-        print(f"hipdyn: interrupted ({args.command})", file=sys.stderr)
-        return 130
+        return _interrupted(args.command)
     except Terminated as exc:
         # the shell's status for a signal: 128 + its number (143 SIGTERM, 129 SIGHUP)
         print(f"hipdyn: terminated by {signal.Signals(exc.signum).name} ({args.command})", file=sys.stderr)

@@ -72,6 +72,20 @@ STAGING_PREFIX = ".hipdyn-unpack-"
 _DAMAGED = (zipfile.BadZipFile, zlib.error, EOFError)
 
 
+#: most members of an archive :func:`unpack` accepts (the pipeline's has a few hundred)
+MAX_ARCHIVE_MEMBERS = 10_000
+#: most bytes the members of an archive may unpack to, declared and counted while extracting
+MAX_ARCHIVE_BYTES = 100e9
+#: largest ratio of a member's size to its compressed size (NetCDF files, compressed
+#: already, deflate to about 1; text to about 10; deflate's own limit is about 1000), for
+#: members of more than :data:`RATIO_FREE_BYTES`
+MAX_ARCHIVE_RATIO = 100
+RATIO_FREE_BYTES = 1_000_000
+#: compression methods read (stored, deflated, bzip2, lzma: those of Python's zipfile)
+COMPRESSION_METHODS = {zipfile.ZIP_STORED: "stored", zipfile.ZIP_DEFLATED: "deflated",
+                       zipfile.ZIP_BZIP2: "bzip2", zipfile.ZIP_LZMA: "lzma"}
+
+
 class ArchiveError(ValueError):
     """An archive that cannot be built or must not be reused; the message names the member."""
 
@@ -320,6 +334,34 @@ def _members(zf: zipfile.ZipFile) -> dict[str, zipfile.ZipInfo]:
     return out
 
 
+def _check_bounds(archive: Path, members: dict[str, zipfile.ZipInfo], room: float | None) -> None:
+    """Refuse, before anything is extracted, an archive of more than :data:`MAX_ARCHIVE_MEMBERS`
+    members, a member that is encrypted or compressed by a method zipfile cannot read, one
+    that declares more than :data:`MAX_ARCHIVE_RATIO` times its compressed size, and members
+    whose declared sizes add up to more than :data:`MAX_ARCHIVE_BYTES` or than ``room``
+    (the free bytes where they are extracted, when known)."""
+    if len(members) > MAX_ARCHIVE_MEMBERS:
+        raise ArchiveError(f"{str(archive)!r}: {len(members):,} members, more than the bound of "
+                           f"{MAX_ARCHIVE_MEMBERS:,} (hipdyn.io.archive.MAX_ARCHIVE_MEMBERS); nothing restored")
+    total = 0
+    for name, zi in members.items():
+        if zi.flag_bits & 0x1:
+            raise ArchiveError(f"{name}: encrypted member refused (hipdyn archives are not encrypted)")
+        if zi.compress_type not in COMPRESSION_METHODS:
+            raise ArchiveError(f"{name}: compression method {zi.compress_type} is not one of "
+                               f"{', '.join(COMPRESSION_METHODS.values())}; refused")
+        if zi.file_size > RATIO_FREE_BYTES and zi.file_size > MAX_ARCHIVE_RATIO * max(zi.compress_size, 1):
+            raise ArchiveError(f"{name}: declares {zi.file_size:,} bytes from {zi.compress_size:,} compressed, a ratio "
+                               f"above the bound of {MAX_ARCHIVE_RATIO} (hipdyn.io.archive.MAX_ARCHIVE_RATIO); refused")
+        total += zi.file_size
+    if total > MAX_ARCHIVE_BYTES:
+        raise ArchiveError(f"{str(archive)!r}: the members unpack to {total / 1e9:.3g} GB, more than the bound of "
+                           f"{MAX_ARCHIVE_BYTES / 1e9:.3g} GB (hipdyn.io.archive.MAX_ARCHIVE_BYTES); nothing restored")
+    if room is not None and total > room:
+        raise ArchiveError(f"{str(archive)!r}: the members unpack to {total / 1e6:.1f} MB, more than the "
+                           f"{room / 1e6:.1f} MB free where they are extracted; nothing restored")
+
+
 def _damaged(archive: Path, member: str, exc: Exception) -> ArchiveError:
     reason = (str(exc).splitlines() or [type(exc).__name__])[0] or type(exc).__name__
     return ArchiveError(f"{str(archive)!r}: {member}: damaged zip stream ({type(exc).__name__}: {reason}); nothing restored")
@@ -334,6 +376,7 @@ def _extract_checked(zf, zi, sums, target: Path, archive: Path):
         src = zf.open(zi)
     except _DAMAGED as exc:
         raise _damaged(archive, zi.filename, exc) from None
+    written = 0
     with src, open(target, "wb") as dst:
         while True:
             try:
@@ -342,6 +385,9 @@ def _extract_checked(zf, zi, sums, target: Path, archive: Path):
                 raise _damaged(archive, zi.filename, exc) from None
             if not block:
                 break
+            written += len(block)
+            if written > zi.file_size:  # zipfile stops at the declared size; counted all the same
+                raise ArchiveError(f"{zi.filename}: unpacks to more than its declared {zi.file_size:,} bytes; refused")
             h.update(block)
             dst.write(block)
     if h.hexdigest() != sums[zi.filename]:
@@ -351,10 +397,25 @@ def _extract_checked(zf, zi, sums, target: Path, archive: Path):
         )
 
 
+def _free(folder) -> float | None:
+    """Free bytes where ``folder`` is (or would be made), or None when unknown or not given."""
+    if folder is None:
+        return None
+    for f in (Path(folder), *Path(folder).absolute().parents):
+        if f.exists():
+            try:
+                return float(shutil.disk_usage(f).free)
+            except OSError:
+                return None
+    return None
+
+
 def verify(path, workdir=None) -> dict[str, Path]:
     """Check an archive completely; with ``workdir``, extract every member into it.
 
-    Checks that the file is a zip archive, every member name is a safe relative path,
+    Checks that the file is a zip archive within the bounds of :func:`_check_bounds` (member
+    count, declared sizes and ratios, encryption, compression method), every member name is a
+    safe relative path,
     ``SHA256SUMS`` is well formed and lists exactly the other members, and every member's
     SHA-256 matches it.
 
@@ -375,6 +436,7 @@ def verify(path, workdir=None) -> dict[str, Path]:
         raise ArchiveError(f"{str(path)!r}: not a zip archive") from None
     with zf:
         members = _members(zf)
+        _check_bounds(path, members, _free(workdir))
         if MANIFEST not in members:
             raise ArchiveError(f"{MANIFEST}: missing from {path.name} (no manifest, nothing can be checked)")
         try:

@@ -19,8 +19,12 @@ path and the reason.
 from __future__ import annotations
 
 import contextlib
+import errno
+import glob
+import hashlib
 import json
 import os
+import resource
 import shutil
 import socket
 import stat
@@ -79,10 +83,41 @@ def free_space(folder) -> str:
     return f"; {free / 1e6:.1f} MB free on its file system"
 
 
+#: characters of a temporary name after its stem: the writer's pid (up to 7 digits) and a
+#: dot, mkstemp's 8 random characters, ``.tmp``
+_TEMP_TAIL = 8 + 8 + 4
+
+
+def _name_max(folder) -> int:
+    """The longest file name (bytes) of ``folder``'s file system (255 when unknown)."""
+    try:
+        return os.pathconf(folder, "PC_NAME_MAX")
+    except (OSError, ValueError):
+        return 255
+
+
+def temp_stem(path) -> str:
+    """The start of the temporary names of ``path``'s writes, ``.<name>.<host>.``; for a name
+    near the file-name limit the name is cut, with 8 hex digits of its hash, so that the
+    whole temporary name stays within NAME_MAX."""
+    path = Path(path)
+    host = socket.gethostname()
+    stem = f".{path.name}.{host}."
+    budget = _name_max(path.parent if path.parent.exists() else ".") - _TEMP_TAIL
+    if len(os.fsencode(stem)) <= budget:
+        return stem
+    digest = hashlib.sha256(os.fsencode(path.name)).hexdigest()[:8]
+    host = host[:32]
+    room = max(budget - len(os.fsencode(f"..~{digest}.{host}.")), 1)
+    cut = os.fsencode(path.name)[:room].decode("utf-8", "ignore")  # without a character cut in two
+    return f".{cut}~{digest}.{host}."
+
+
 def _is_output(filename, paths) -> bool:
     """Whether ``filename`` is one of ``paths`` or a temporary file of one (:func:`atomic_path`)."""
     name = Path(os.fsdecode(filename)).name
-    return any(name == Path(p).name or name.startswith(f".{Path(p).name}.") for p in paths)
+    return any(name == Path(p).name or name.startswith(f".{Path(p).name}.") or name.startswith(temp_stem(p))
+               for p in paths)
 
 
 @contextlib.contextmanager
@@ -95,14 +130,26 @@ def writing(*paths):
     except (OSError, RuntimeError) as exc:
         if isinstance(exc, OutputError):
             raise
+        names = ", ".join(repr(str(p)) for p in paths)
+        limit = file_size_limit()
+        hdf = isinstance(exc, RuntimeError) and "HDF error" in str(exc)
+        if limit is not None and (hdf or isinstance(exc, OSError) and exc.errno == errno.EFBIG):
+            # netCDF reports the EFBIG of its writes as an HDF error
+            raise OutputError(f"cannot write {names}: the file size limit of this process (ulimit -f, "
+                              f"{limit / 1e6:.3g} MB) was reached") from None
         if isinstance(exc, OSError) and exc.strerror:
             reason = exc.strerror
             if exc.filename is not None and not _is_output(exc.filename, paths):
                 reason = f"{os.fsdecode(exc.filename)!r}: {reason}"  # a file the write reads
         else:
             reason = (str(exc).splitlines() or [type(exc).__name__])[0]
-        names = ", ".join(repr(str(p)) for p in paths)
         raise OutputError(f"cannot write {names}: {reason}{free_space(Path(paths[0]).parent)}") from None
+
+
+def file_size_limit() -> int | None:
+    """The largest file this process may write (``ulimit -f``) [bytes], or None without a limit."""
+    soft, _hard = resource.getrlimit(resource.RLIMIT_FSIZE)
+    return None if soft == resource.RLIM_INFINITY else soft
 
 
 def alive(pid: int) -> bool:
@@ -120,10 +167,10 @@ def remove_orphans(path) -> list[Path]:
     """Remove the temporary files of earlier writes of ``path`` (``.<name>.<host>.<pid>.*.tmp``)
     whose writer on this host no longer runs; returns the removed paths."""
     path = Path(path)
-    host = socket.gethostname()
+    stem = temp_stem(path)
     removed = []
-    for tmp in path.parent.glob(f".{path.name}.{host}.*.tmp"):
-        parts = tmp.name[len(f".{path.name}.{host}."):].split(".")
+    for tmp in path.parent.glob(f"{glob.escape(stem)}*.tmp"):
+        parts = tmp.name[len(stem):].split(".")
         if parts and parts[0].isdigit() and int(parts[0]) != os.getpid() and not alive(int(parts[0])):
             with contextlib.suppress(FileNotFoundError):
                 tmp.unlink()
@@ -141,7 +188,7 @@ def atomic_path(path):
     path = check_target(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     remove_orphans(path)
-    prefix = f".{path.name}.{socket.gethostname()}.{os.getpid()}."
+    prefix = f"{temp_stem(path)}{os.getpid()}."
     fd, tmp = tempfile.mkstemp(prefix=prefix, suffix=".tmp", dir=path.parent)
     os.close(fd)
     try:
