@@ -4,12 +4,16 @@
    plain-Python right-hand side (benchmarks/reference_solve_ivp.py);
 2. ``default``: ``solver.engine: solve_ivp`` as it is now (compiled right-hand side,
    events and grid in the recording stepper);
-3. ``compiled``: ``solver.engine: compiled`` (numba twin of RK45 + events), warm: the JIT
-   is loaded (or compiled) first by a call on a 1 ms span, whose time is printed apart.
+3. ``compiled``: ``solver.engine: compiled`` (numba twin of RK45 + events) with
+   ``solver.arithmetic: scipy``, and ``compiled-fast`` with ``solver.arithmetic: fast``;
+   warm: the JIT is loaded (or compiled) first by a call on a 1 ms span, whose time is
+   printed apart.
 
-Prints wall time (minimum over --repeat runs), steps, steps per second, the ratios, the
-agreement of peak P_max, peak |M|, alpha range, impacts and steps with the reference, and
-how close the point-wise states are.  With --memory, each engine also runs ``hipdyn run``
+Prints the machine (CPU model, numpy's BLAS and its core, the scipy arithmetic's verdict),
+wall time and process CPU time (minimum over --repeat runs: on a shared machine the best
+run is the one least disturbed), steps, steps per second by both, the ratios, the agreement
+of peak P_max, peak |M|, alpha range, impacts and steps with the reference, and how close
+the point-wise states are.  With --memory, each engine also runs ``hipdyn run``
 of the whole case (its configured span, whatever --t-end says) in a fresh process: peak
 resident memory (VmHWM) and NetCDF file size; with --phases, the time of simulate /
 to_dataset (derived quantities) / write_netcdf.
@@ -47,18 +51,33 @@ from hipdyn.io.netcdf import write_netcdf  # noqa: E402
 from hipdyn.model.dynamics import Model  # noqa: E402
 
 
-def with_engine(case, engine):
-    return dataclasses.replace(case, solver=dataclasses.replace(case.solver, engine=engine))
+def with_engine(case, engine, arithmetic="scipy"):
+    return dataclasses.replace(case, solver=dataclasses.replace(case.solver, engine=engine, arithmetic=arithmetic))
 
 
 def timed(fn, case, repeat):
-    best, traj = None, None
+    """(best wall time, best process CPU time, trajectory) over ``repeat`` runs [s]."""
+    best, best_cpu, traj = None, None, None
     for _ in range(repeat):
         t = time.perf_counter()
+        c = time.process_time()
         traj = fn(case)
         w = time.perf_counter() - t
+        u = time.process_time() - c
         best = w if best is None else min(best, w)
-    return best, traj
+        best_cpu = u if best_cpu is None else min(best_cpu, u)
+    return best, best_cpu, traj
+
+
+def cpu_model():
+    """The CPU model from /proc/cpuinfo (else platform's)."""
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
 
 
 def summary(traj):
@@ -144,7 +163,7 @@ def main(argv=None):
     ap.add_argument("--config", default=str(ROOT / "config" / "config.yaml"))
     ap.add_argument("--t-end", type=float, help="end of the span [s] (default: the case's)")
     ap.add_argument("--repeat", type=int, default=3, help="runs of the default engine (minimum taken)")
-    ap.add_argument("--repeat-compiled", type=int, default=10, help="runs of the compiled engine (minimum taken)")
+    ap.add_argument("--repeat-compiled", type=int, default=10, help="runs of the compiled engine per arithmetic (minimum taken)")
     ap.add_argument("--repeat-reference", type=int, default=1)
     ap.add_argument("--skip-reference", action="store_true")
     ap.add_argument("--memory", action="store_true", help="peak RSS and NetCDF size of `hipdyn run` per engine")
@@ -158,35 +177,41 @@ def main(argv=None):
         case = dataclasses.replace(case, t_end=args.t_end)
     print(f"# bench_cycle: case {args.case}, t = {case.t_start:g}..{case.t_end:g} s, "
           f"R_b = {case.geometry.cup_radius * 1e3:g} mm, initial {tuple(round(v * 1e3, 4) for v in case.initial_state[:2])} mm")
-    print(f"# {time.strftime('%Y-%m-%d %H:%M:%S %Z')}, {platform.node()}, {platform.processor() or platform.machine()}, "
+    from hipdyn.engines.kernels import arithmetic_mode, blas_core
+
+    print(f"# {time.strftime('%Y-%m-%d %H:%M:%S %Z')}, {platform.node()}, {cpu_model()}, "
           f"{os.cpu_count()} cpus, python {platform.python_version()}, load average at start {os.getloadavg()}")
+    print(f"# numpy {np.__version__}, BLAS {blas_core()}; solver.arithmetic scipy: {arithmetic_mode()}, fast: plain-loops")
 
     t = time.perf_counter()
-    simulate(with_engine(dataclasses.replace(case, t_end=case.t_start + 1e-3), "compiled"))
+    for arithmetic in ("scipy", "fast"):
+        simulate(with_engine(dataclasses.replace(case, t_end=case.t_start + 1e-3), "compiled", arithmetic))
     first_call = time.perf_counter() - t
 
     results, trajs = {}, {}
     runs = [("default", lambda c: simulate(with_engine(c, "solve_ivp")), args.repeat),
-            ("compiled", lambda c: simulate(with_engine(c, "compiled")), args.repeat_compiled)]
+            ("compiled", lambda c: simulate(with_engine(c, "compiled")), args.repeat_compiled),
+            ("compiled-fast", lambda c: simulate(with_engine(c, "compiled", "fast")), args.repeat_compiled)]
     if not args.skip_reference:
         runs.insert(0, ("reference", simulate_reference, args.repeat_reference))
     for name, fn, rep in runs:
-        wall, traj = timed(fn, case, rep)
+        wall, cpu, traj = timed(fn, case, rep)
         trajs[name] = traj
-        results[name] = {"wall_s": wall, **summary(traj)}
+        results[name] = {"wall_s": wall, "cpu_s": cpu, **summary(traj)}
         results[name]["steps_per_s"] = traj.n_steps / wall
-        print(f"  {name:9s} {wall:9.3f} s  {traj.n_steps:9d} steps  {traj.n_steps / wall:12.0f} steps/s", flush=True)
-    from hipdyn.engines.kernels import arithmetic_mode
+        results[name]["steps_per_cpu_s"] = traj.n_steps / cpu
+        print(f"  {name:13s} {wall:9.3f} s  {traj.n_steps:9d} steps  {traj.n_steps / wall:12.0f} steps/s "
+              f"(CPU {cpu:.3f} s, {traj.n_steps / cpu:12.0f} steps/s), best of {rep}", flush=True)
 
-    print(f"  compiled engine, first call of the process (JIT cache load or compile): {first_call:.2f} s; "
-          f"dot products: {arithmetic_mode()}")
+    print(f"  compiled engine, first calls of the process (JIT cache load or compile, both arithmetics): "
+          f"{first_call:.2f} s; dot products (scipy): {arithmetic_mode()}")
     print(f"  load average at end {os.getloadavg()}")
 
     base = "reference" if "reference" in results else "default"
-    print(f"\n{'':10s} {'wall s':>9s} {'speed-up':>9s} {'peak P MPa':>14s} {'peak |M| N m':>14s} "
+    print(f"\n{'':13s} {'wall s':>9s} {'speed-up':>9s} {'peak P MPa':>14s} {'peak |M| N m':>14s} "
           f"{'alpha range deg':>22s} {'impacts':>7s} {'steps':>9s}")
     for name, r in results.items():
-        print(f"{name:10s} {r['wall_s']:9.3f} {results[base]['wall_s'] / r['wall_s']:8.1f}x {r['peak_P_MPa']:14.6f} "
+        print(f"{name:13s} {r['wall_s']:9.3f} {results[base]['wall_s'] / r['wall_s']:8.1f}x {r['peak_P_MPa']:14.6f} "
               f"{r['peak_absM_Nm']:14.8f} {r['alpha_min_deg']:10.5f}..{r['alpha_max_deg']:<10.5f} {r['impacts']:7d} {r['steps']:9d}")
     print(f"\nagreement with {base} (relative differences):")
     agreement = {}
@@ -204,6 +229,11 @@ def main(argv=None):
               + (f"compiled vs reference: {results['reference']['wall_s'] / results['compiled']['wall_s']:.1f}x; "
                  f"default vs reference: {results['reference']['wall_s'] / results['default']['wall_s']:.2f}x"
                  if "reference" in results else ""))
+    if "compiled-fast" in results:
+        f, c = results["compiled-fast"], results["compiled"]
+        print(f"compiled-fast vs compiled (scipy arithmetic): {c['wall_s'] / f['wall_s']:.2f}x wall, "
+              f"{c['cpu_s'] / f['cpu_s']:.2f}x CPU; fast: {f['steps_per_s'] / 1e6:.2f} M steps/s wall, "
+              f"{f['steps_per_cpu_s'] / 1e6:.2f} M steps/s CPU")
 
     extra = {}
     if args.phases:
@@ -218,7 +248,8 @@ def main(argv=None):
                 extra[f"memory_{engine}"] = m = memory_run(args.config, args.case, engine, tmp)
                 print(f"  {engine:9s} " + ", ".join(f"{k} {v:.2f}" if isinstance(v, float) else f"{k} {v}" for k, v in m.items()))
     if args.json:
-        Path(args.json).write_text(json.dumps({"case": args.case, "t_end": case.t_end, "results": results,
+        Path(args.json).write_text(json.dumps({"case": args.case, "t_end": case.t_end, "cpu": cpu_model(),
+                                               "blas": blas_core(), "results": results,
                                                "agreement": agreement, "first_call_s": first_call, **extra}, indent=1))
     return 0
 
