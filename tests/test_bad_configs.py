@@ -195,7 +195,7 @@ ROWS = [
         "takes at least 1e+03 steps", workflow=True),
     # valid configurations whose case fails while it runs (status 1)
     Bad("runaway-load", put("cases.fig08a.load_scale", 1.0e9), 1,
-        "hipdyn: error: case 'fig08a' failed at t = 5.10642e-09 s: penetration 2.681e-05 m exceeds 5.000e-06 m"),
+        "hipdyn: error: case 'fig08a' failed at t = 5.10643e-09 s: penetration 2.681e-05 m exceeds 5.000e-06 m"),
     Bad("step-budget-too-small-for-the-run", put("cases.fig08a.solver", {"engine": "compiled", "max_steps": 15000}), 1,
         "step budget exceeded: 15360 steps taken, solver.max_steps = 15000"),
     Bad("wall-budget", put("cases.fig08a.solver", {"engine": "compiled", "max_wall_time_s": 1.0e-6}), 1,

@@ -28,7 +28,12 @@ from .config.resources import (MAX_OUTPUT_SAMPLES, WEAR_CONTACT_MAX_STEP_S, WEAR
 from .io.atomic import OutputError, check_output, writing
 from .io.provenance import ProvenanceError
 
-DEFAULT_CONFIG = "config/config.yaml"
+class _DefaultConfig(str):
+    """The ``--config`` default: the same path as a string, told apart from the same path given
+    on the command line (argparse keeps a default object as it is)."""
+
+
+DEFAULT_CONFIG = _DefaultConfig("config/config.yaml")
 #: where `hipdyn run` and `hipdyn spatial-case` write without --out: beside, not into, the
 #: pipeline's results/cases/, results/studies/ and results/spatial_cases/, whose datasets the
 #: workflow's tables and figures read
@@ -383,9 +388,10 @@ def _os_error_line(exc: OSError) -> str:
 
 
 def _no_configuration_here(args) -> bool:
-    """A command that reads the default configuration, run outside a project folder: says so
-    in one line (status 2) instead of a missing file's error."""
-    if getattr(args, "config", None) != DEFAULT_CONFIG or os.path.exists(DEFAULT_CONFIG):
+    """A command that reads the default configuration (no ``--config``), run outside a project
+    folder: says so in one line (status 2) instead of a missing file's error.  A ``--config``
+    given on the command line, even the default's path, gets the missing file's error."""
+    if not isinstance(getattr(args, "config", None), _DefaultConfig) or os.path.exists(DEFAULT_CONFIG):
         return False
     print(f"hipdyn: error: no configuration here ({DEFAULT_CONFIG} not in {os.getcwd()}): run in a project "
           "folder (hipdyn init DIR writes one) or give --config FILE", file=sys.stderr)
