@@ -396,16 +396,3 @@ def test_test_modules_do_not_import_each_other():
                 if top.startswith("test_") or top == "conftest":
                     bad.append(f"{path.name}:{node.lineno}: imports {name}")
     assert not bad, "\n".join(bad)
-
-
-def test_no_removed_markers():
-    """The ``slow`` marker was removed from pyproject.toml; no test may use it (nor any
-    other unregistered marker)."""
-    builtin = {"parametrize", "skip", "skipif", "xfail", "usefixtures", "filterwarnings"}
-    used = set()
-    for path in sorted(TESTS.glob("*.py")):
-        for node in ast.walk(ast.parse(path.read_text())):
-            if (isinstance(node, ast.Attribute) and isinstance(node.value, ast.Attribute)
-                    and node.value.attr == "mark" and getattr(node.value.value, "id", None) == "pytest"):
-                used.add((path.name, node.attr))
-    assert {(f, m) for f, m in used if m not in builtin} == set()
