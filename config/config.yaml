@@ -225,7 +225,8 @@ studies:
     description: >-
       v0 (1e-4 to 1e-1 m/s) x xi (0.1 to 1000 s/m), 7 x 7 log-spaced, under the readings that
       change v_t or mu (default, Eq. 13 as printed, the spin sign of Eq. 7 reversed, the sign of
-      Eq. 19 twice) on fig08a, fig08d and fig11: 588 points
+      Eq. 19 twice) on fig08a, fig08d and fig11: 588 points, 0.74 s of CPU each (measured): about
+      4 min with -j2 on an idle 2-core machine, 16 min with -j1 on a shared one
     cases: [fig08a, fig08d, fig11]
     overrides: {solver: {engine: compiled}}
     variants:
@@ -240,7 +241,7 @@ studies:
   friction_unstated_coulomb:
     description: >-
       v0 (1e-4 to 1e-1 m/s, 7 log-spaced values) under the Coulomb law regularised over v0,
-      which has no xi, on fig08a, fig08d and fig11: 21 points
+      which has no xi, on fig08a, fig08d and fig11: 21 points, 6 s of CPU in all (measured)
     cases: [fig08a, fig08d, fig11]
     overrides: {solver: {engine: compiled}}
     variants:
@@ -253,7 +254,7 @@ studies:
   ensemble_table2:
     description: >-
       Table 2's P_dyn/P_qs and every summary of its six cases over the span 0-0.12 s, 4 members
-      at each of eps = 1e-15, 1e-12, 1e-9: 72 points
+      at each of eps = 1e-15, 1e-12, 1e-9: 72 points, 24 s of CPU in all (measured)
     cases: [table2_R14_c50, table2_R16_c50, table2_R20_c30, fig08a, table2_R20_c100, table2_R25_c50]
     overrides: {solver: {engine: compiled}, time: {end_s: 0.12}}
     ensemble:
@@ -263,7 +264,8 @@ studies:
     description: >-
       the claims C1-C12 and every summary of the cases of Figs. 8-12 under every reading of
       model_variants at the default v0 and xi, 4 members at each of eps = 1e-12, 1e-9: 672
-      points
+      points, 0.65 s of CPU each (measured): about 4 min with -j2 on an idle 2-core machine, 19
+      min with -j1 on a shared one
     cases: [fig08a, fig08b, fig08c, fig08d, fig11, fig12_low_friction]
     overrides: {solver: {engine: compiled}}
     variants: *model_variants
