@@ -36,8 +36,8 @@ Arithmetic (``solver.arithmetic``, :func:`arithmetic_code`; compile-time constan
   and the right-hand side with 1/r and 1/m hoisted (:func:`_make_rhs_vals`): one step differs
   from scipy's by round-off.  The friction-induced stick-slip does not turn these last-bit
   differences into different cycles: over a whole walking cycle of the article's cases a and
-  d, P_max (peak, mean), the alpha range and the contact share agree with the scipy
-  arithmetic within 1e-7 relative and the peak and mean |M| within 3.3e-4
+  d, P_max (peak, mean) agrees with the scipy arithmetic within 1e-7 relative, the alpha
+  range within 5e-7, the contact share exactly and the peak and mean |M| within 3.3e-4
   (``tests/test_engine_fast.py``), as perturbing the initial state by 1e-15..1e-9 changes no
   penetration sample by more than 0.1 % of its maximum.
 
