@@ -20,8 +20,8 @@ def test_simulation_code_is_what_a_case_runs():
               "io/provenance.py", "__init__.py", "engines/__init__.py"):
         assert f in code, f
     # post-processing and the command line never rerun a case
-    for f in ("analysis/claims.py", "analysis/tables.py", "analysis/studies.py", "io/tables.py", "io/archive.py",
-              "io/inputs.py", "figures/article.py", "report.py", "cli.py", "papermill_engine.py"):
+    for f in ("analysis/claims.py", "analysis/metrics.py", "analysis/tables.py", "analysis/studies.py", "io/tables.py",
+              "io/archive.py", "io/inputs.py", "figures/article.py", "report.py", "cli.py", "papermill_engine.py"):
         assert f not in code, f
 
 

@@ -24,7 +24,7 @@ import xarray as xr
 import yaml
 
 from ..config.studies import ENSEMBLE_DIM, EnsembleStudy, Study, VariantStudy, dim_name
-from . import claims
+from . import claims, metrics
 from .timeseries import time_average
 
 SUMMARY = {
@@ -92,7 +92,7 @@ def summarize(ds: xr.Dataset, probe_time: float = 0.11) -> dict[str, float]:
         "contact_share": 100.0 * float(ds["in_contact"].mean()),
         "p_max_at_probe": p_probe,
         # the amplitude only: the dominant frequency's Fourier transform is not summarized
-        "p_max_oscillation": claims.oscillation_after_seat(ds, frequency=False)["relative_amplitude"],
+        "p_max_oscillation": metrics.oscillation_after_seat(ds, frequency=False)["relative_amplitude"],
     }
 
 
