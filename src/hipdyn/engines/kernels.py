@@ -1,4 +1,4 @@
-"""Every numba kernel of hipdyn: a twin of ``solve_ivp(method="RK45")`` with contact events,
+"""The planar engine's numba kernels: a twin of ``solve_ivp(method="RK45")`` with contact events,
 and the compiled right-hand sides.
 
 The compiled engine (``solver.engine: compiled``, driven by :mod:`hipdyn.engines.compiled`)
