@@ -630,7 +630,8 @@ def _cmd_wear(args):
     import dataclasses
 
     from .analysis.wear import run_wear, wear_case
-    from .engines.base import SimulationError, arithmetic_used, blas_core
+    from .engines.base import SimulationError, blas_core
+    from .engines.driver import arithmetic_used
     from .engines.spatial import default_engine
     from .io.netcdf import write_netcdf
     from .io.spatial_dataset import spatial_dataset, wear_dataset
@@ -722,7 +723,8 @@ def _cmd_spatial_case(args):
     trajectory (results/spatial_cases/<case>.nc)."""
     import dataclasses
 
-    from .engines.base import SimulationError, arithmetic_used, blas_core
+    from .engines.base import SimulationError, blas_core
+    from .engines.driver import arithmetic_used
     from .engines.spatial import default_engine, simulate_spatial_with
     from .io.netcdf import write_netcdf
     from .io.spatial_dataset import spatial_dataset

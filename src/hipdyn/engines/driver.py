@@ -34,3 +34,20 @@ def simulate(case: Case, progress=None, on_steps=None) -> Trajectory:
     from .scipy_rk45 import simulate_solve_ivp
 
     return simulate_solve_ivp(case, progress=progress)
+
+
+def arithmetic_used(solver, spatial: bool = False) -> str:
+    """The arithmetic of a run with the solver settings ``solver``
+    (:class:`~hipdyn.model.params.Solver`), as datasets record it: ``"blas"`` for the
+    solve_ivp engine (numpy's np.dot, as scipy calls it), else the compiled engine's for
+    ``solver.arithmetic`` (:data:`hipdyn.engines.kernels.ARITH_NAMES`: ``"fma-loops"`` or
+    ``"blas"`` for scipy, ``"plain-loops"`` for fast); ``spatial``: of the spatial engines."""
+    if solver.engine != "compiled":
+        return "blas"
+    from . import kernels
+
+    if spatial:
+        from . import spatial_kernels
+
+        return kernels.ARITH_NAMES[spatial_kernels.arithmetic_code(solver.arithmetic)]
+    return kernels.ARITH_NAMES[kernels.arithmetic_code(solver.arithmetic)]

@@ -17,7 +17,8 @@ import xarray as xr
 from ..analysis.checks import run_checks
 from ..analysis.peaks import PeakAccumulator, alpha_bin_statistics, peaks
 from ..analysis.spectra import GAIT_PHASES, dominant_frequencies
-from ..engines.base import EVENT_NAMES, Trajectory, arithmetic_used, blas_core
+from ..engines.base import EVENT_NAMES, Trajectory, blas_core
+from ..engines.driver import arithmetic_used
 from ..model.dynamics import Model
 from .provenance import CONTACT_FLAGS, TIME_ATTRS, global_attributes, iso_duration, set_content_types, sha256
 
