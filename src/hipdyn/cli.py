@@ -1,7 +1,9 @@
-"""Command line: ``hipdyn list``, ``hipdyn run CASE``, ``hipdyn chunk STUDY CHUNK``,
-``hipdyn study STUDY``, ``hipdyn inputs``, ``hipdyn table1``, ``hipdyn table2``,
-``hipdyn archive``, ``hipdyn unpack ARCHIVE``, ``hipdyn html NOTEBOOK OUT``, ``hipdyn jit``,
-``hipdyn init DIR`` (a project folder that runs the installed pipeline).
+"""Command line: ``hipdyn init DIR`` (a project folder that runs the installed pipeline),
+``hipdyn list``, ``hipdyn run CASE``, ``hipdyn table2``, ``hipdyn html NOTEBOOK OUT``,
+``hipdyn archive``, ``hipdyn unpack ARCHIVE``, ``hipdyn path [FILE]``, ``hipdyn jit``; and the
+workflow steps the Snakefile's rules run: ``chunk STUDY CHUNK``, ``study STUDY``, ``inputs``,
+``table1``, ``wear``, ``spatial-case``, ``wear-study-chunk CHUNK``, ``wear-study``,
+``wear-study-figure STUDY``, ``wear-figure WEAR``, ``spatial-figure SPATIAL``.
 
 Errors in the configuration, a simulation or an archive are printed as one line on stderr,
 with exit status 2 (configuration) or 1 (simulation, missing input, refused archive); no
