@@ -5,8 +5,9 @@ configuration, the table CSV files and the case datasets.
 
 The functions return HTML strings; the notebook displays them with
 ``IPython.display.HTML`` so that ``hipdyn html`` (the report's page, code cells hidden)
-keeps them as they are.  No number is typed in here: every value comes from the configuration,
-a CSV file or a dataset.
+keeps them as they are.  The results shown come from the configuration, a CSV file or a
+dataset; the published values set beside them are module constants that name their sources
+(:data:`SQUEAK_HZ`, :data:`hipdyn.analysis.wear_study.HEAD_SIZE_SIMULATOR`).
 """
 
 from __future__ import annotations
@@ -19,6 +20,8 @@ from pathlib import Path
 import numpy as np
 
 from .analysis import claims, tables
+from .analysis.spectra import MIN_FREQUENCY_HZ
+from .analysis.timeseries import TREND_WINDOW_S
 
 TABLE2_COLUMNS = (
     ("p_dyn_MPa", "P<sub>max</sub> dynamic (MPa)"),
@@ -390,8 +393,9 @@ def frequencies_html(datasets: dict) -> str:
     table = html_table(["case"] + [esc(p.replace("_", " ")) for p in phases], rows, "frequencies")
     ref = ", ".join(f"{k} {v:.0f} Hz" for k, v in SQUEAK_HZ.items())
     return (
-        "<p>Dominant frequency (Hz) of P<sub>max</sub> / |M| per gait phase: the largest peak above 200 Hz of "
-        "Welch's periodogram of the signal minus its 5 ms moving average, in contact "
+        "<p>Dominant frequency (Hz) of P<sub>max</sub> / |M| per gait phase: the largest peak above "
+        f"{MIN_FREQUENCY_HZ:g} Hz of Welch's periodogram of the signal minus its {1e3 * TREND_WINDOW_S:g} ms moving "
+        "average, in contact "
         "(<code>hipdyn.analysis.spectra</code>). Squeaking of ceramic-on-ceramic hips has been reported at "
         f"{ref} (see <code>hipdyn.report.SQUEAK_HZ</code> for the source).</p>" + table
     )

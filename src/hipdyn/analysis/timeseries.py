@@ -25,8 +25,8 @@ def moving_average(y: np.ndarray, k: int) -> np.ndarray:
     the ends, as ``np.convolve(y, np.ones(k) / k, mode="same")``); for a series shorter than
     the window, its mean.
 
-    Running sums instead of the convolution (O(n) instead of O(n k): about 1 ms instead of
-    6 ms for a cycle of 100,001 samples and k = 501).  The sums run over the deviations from
+    Running sums instead of the convolution (O(n) instead of O(n k); benchmarks/RESULTS.md
+    gives the time per study point).  The sums run over the deviations from
     the series' mean, so that their rounding error scales with the deviations, not with the
     mean: the result agrees with the convolution to about 1e-15 of max |y| (tested).
     """

@@ -401,7 +401,7 @@ if YAML_LOADER is not yaml.SafeLoader:
 
     class _FastUniqueKeyLoader(_UniqueKeys, YAML_LOADER):
         """libyaml's safe loader with :class:`_UniqueKeys`: the same documents and key marks
-        as :class:`_UniqueKeyLoader`, several times faster."""
+        as :class:`_UniqueKeyLoader`, faster (benchmarks/RESULTS.md gives the parse times)."""
 
     _FastUniqueKeyLoader.add_constructor(
         yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _FastUniqueKeyLoader.construct_mapping

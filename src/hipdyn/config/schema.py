@@ -24,7 +24,7 @@ import yaml
 from .limits import quote
 
 #: YAML safe loader: libyaml's when PyYAML has it (the same documents as the pure-Python
-#: parser, several times faster: the schema in 3 ms instead of 26 ms)
+#: parser, faster; benchmarks/RESULTS.md gives the parse times of the schema and config.yaml)
 YAML_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 SCHEMA_PATH = Path(__file__).resolve().with_name("config.schema.yaml")

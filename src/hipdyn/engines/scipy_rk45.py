@@ -236,7 +236,8 @@ def rhs_functions(case: Case, compiled: bool | None = None):
     ``compiled``: the numba kernels of :mod:`hipdyn.engines.kernels` (True), the plain-Python
     ones of :class:`hipdyn.model.dynamics.Model` (False), or the kernels when numba can be
     imported (None).  Both give the same numbers bit for bit (the same operations in the same
-    order); the compiled ones cost ~0.7 us a call instead of ~3 us.
+    order); the compiled ones are faster (benchmarks/RESULTS.md: a case under this engine with
+    either right-hand side).
     """
     model = Model(case)
     kernels = None

@@ -1,12 +1,12 @@
 """NetCDF4 files written atomically, with lossless compression of the time series.
 
-The compression was chosen by measurement on the case of Fig. 8a (100 001 samples of 23 time
-series, 19.4 MB uncompressed; benchmarks/RESULTS.md): zlib level 4 with byte shuffle gives
-12.7 MB and writes in 0.4 s; zlib 9 saves 0.3 % more at 1.5x the time, zstd (levels 3-19)
-and bzip2 give 14.8-16.5 MB, blosc-zstd with bit shuffle 13.7 MB in a third of the time but
-needs HDF5 filter plugins that other readers may lack.  The state and its derived
-quantities are full-precision floats whose low mantissa bits carry no pattern a lossless
-coder can use, so about two thirds of the raw size is what lossless compression can reach.
+Every time series and the time coordinate are compressed with zlib level 4 and byte shuffle
+(:data:`COMPRESSION`), chosen by measurement on the case of Fig. 8a: benchmarks/RESULTS.md
+("Case files") gives the sizes and write times of the alternatives (other zlib levels, zstd,
+bzip2, and blosc-zstd, which needs HDF5 filter plugins that other readers may lack).  The
+state and its derived quantities are full-precision floats whose low mantissa bits carry no
+pattern a lossless coder can use, so about two thirds of the raw size is what lossless
+compression can reach.
 """
 
 from __future__ import annotations
