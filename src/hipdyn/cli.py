@@ -269,18 +269,25 @@ def _cmd_table1(args):
 
 
 def _cmd_archive(args):
-    from .io.archive import ArchiveError, archive_name, build_archive
+    from .io.archive import ArchiveError, archive_digits, archive_name, build_archive
+    from .io.quantize import max_relative_error
     from .io.provenance import git_revision
 
     cfg = load_config(args.config)
     out = check_output(Path(args.out or Path(args.results) / "archive" / archive_name()))
+    digits, label = args.significant_digits, "--significant-digits"
+    if digits is None and archive_digits(cfg) is not None:
+        digits, label = archive_digits(cfg), "archive.significant_digits"
     try:
         with writing(out):
-            build_archive(cfg, args.config, args.results, out, git_revision=git_revision())
+            build_archive(cfg, args.config, args.results, out, git_revision=git_revision(),
+                          significant_digits=digits, digits_label=label)
     except ArchiveError as exc:
         print(f"hipdyn: archive error: {exc}", file=sys.stderr)
         return 1
-    print(f"{len(cfg.case_names)} cases -> {out} ({out.stat().st_size / 1e6:.1f} MB)")
+    kept = ("lossless" if digits is None else
+            f"time series to {digits} significant digits, relative error <= {max_relative_error(digits):.2g}")
+    print(f"{len(cfg.case_names)} cases -> {out} ({out.stat().st_size / 1e6:.1f} MB, {kept})")
     return 0
 
 
@@ -423,6 +430,21 @@ def finite_float(text: str) -> float:
     return value
 
 
+def significant_digits(text: str) -> int:
+    """argparse type of ``--significant-digits``: a whole number from 1 to 15 (the lower bound
+    a case's solver tolerance sets is checked against the case files)."""
+    from .io.quantize import MAX_SIGNIFICANT_DIGITS
+
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text[:80]!r} is not a whole number") from None
+    if not 1 <= value <= MAX_SIGNIFICANT_DIGITS:
+        raise argparse.ArgumentTypeError(f"{value} is not from 1 to {MAX_SIGNIFICANT_DIGITS} "
+                                         f"(leave the option out for lossless files)")
+    return value
+
+
 class _Parser(argparse.ArgumentParser):
     """argparse's parser, but a wrong argument is one line (the usage is ``--help``'s)."""
 
@@ -511,6 +533,10 @@ def build_parser():
     pa.add_argument("--config", default=DEFAULT_CONFIG, help=CONFIG_HELP)
     pa.add_argument("--results", default="results", help="results folder (cases/, inputs/, tables/)")
     pa.add_argument("--out", help="zip path (default RESULTS/archive/hipdyn-datasets-VERSION.zip)")
+    pa.add_argument("--significant-digits", type=significant_digits, metavar="N",
+                    help="quantise the cases' float time series to N significant digits (BitRound; N at least "
+                    "ceil(-log10(rtol)) + 1 for the solver rtol of every case; default: the configuration's "
+                    "archive.significant_digits, else lossless)")
     pa.set_defaults(func=_cmd_archive)
     pu = sub.add_parser("unpack", help="check a dataset archive and restore its datasets (no simulation needed)")
     pu.add_argument("archive", help="hipdyn-datasets-VERSION.zip")

@@ -1,5 +1,6 @@
 # results/archive/hipdyn-datasets-<version>.zip: every NetCDF file of the run, the config,
 # SHA256SUMS and README/metadata for a data repository.  Reuse: hipdyn unpack ARCHIVE.zip.
+# The case files are packed lossless unless the config sets archive.significant_digits.
 
 
 rule archive:

@@ -490,3 +490,12 @@ properties:
         type: array
         minItems: 1
         items: {type: string, minLength: 1}
+      significant_digits:
+        description: >-
+          quantise the float time series of the archived case files to this many significant decimal digits
+          (BitRound; relative error at most 0.5 * 10^(1-N)); at least ceil(-log10(rtol)) + 1 for the tightest solver
+          rtol of every case, else the archive is refused; hipdyn archive --significant-digits overrides it
+          (default: none, the files are packed lossless, byte for byte)
+        type: integer
+        minimum: 1
+        maximum: 15

@@ -10,6 +10,12 @@
 * ``SHA256SUMS``, the SHA-256 of every other member, in the format of ``sha256sum``
   (``sha256sum -c SHA256SUMS`` checks an extracted copy).
 
+The case files are packed byte for byte (lossless) unless a number of significant decimal
+digits is asked for (``hipdyn archive --significant-digits N`` or ``archive:
+significant_digits`` in the configuration): then every case file is written again with its
+float time series quantised (:func:`hipdyn.io.quantize.quantize_case`) and the archive holds, lists and hashes
+the quantised files.  The inputs and Table 2 are always packed as they are.
+
 :func:`unpack` is the way back: it checks everything before it writes anything (member
 names, manifest, every checksum, that each dataset opens and was made from the given
 configuration), extracts into a staging folder inside the destination (on the same file
@@ -49,6 +55,15 @@ from ..config import Config, ConfigError, load_config
 from .atomic import OutputError, alive, atomic_path, check_target, free_space
 from .cases import checked_case
 from .provenance import ProvenanceError, sha256
+from .quantize import (
+    CF_ALGORITHM,
+    QuantizationError,
+    check_digits,
+    max_relative_error,
+    quantization_note,
+    quantize_case,
+    significant_bits,
+)
 
 MANIFEST = "SHA256SUMS"
 CONFIG_MEMBER = "config.yaml"
@@ -156,12 +171,19 @@ def _title(cfg: Config) -> str:
     )
 
 
-def metadata(cfg: Config, files: dict[str, Path], git_revision: str) -> dict:
-    """Repository metadata (Zenodo deposition fields plus a contents list)."""
+def metadata(cfg: Config, files: dict[str, Path], git_revision: str, significant_digits: int | None = None) -> dict:
+    """Repository metadata (Zenodo deposition fields plus a contents list); with
+    ``significant_digits``, the description says the case files are quantised and a
+    ``quantization`` entry gives the digits, algorithm, bits and error bound."""
     contents = []
     for m, p in files.items():
         contents.append({"path": m, "bytes": p.stat().st_size, "sha256": file_sha256(p)})
-    return {
+    extra = {}
+    if significant_digits is not None:
+        extra["quantization"] = {"significant_digits": significant_digits, "algorithm": CF_ALGORITHM,
+                                 "quantization_nsb": significant_bits(significant_digits),
+                                 "max_relative_error": max_relative_error(significant_digits)}
+    meta = {
         "title": _title(cfg),
         "upload_type": "dataset",
         "description": (
@@ -182,7 +204,11 @@ def metadata(cfg: Config, files: dict[str, Path], git_revision: str) -> dict:
         "keywords": ["hip implant", "contact mechanics", "friction-induced vibration", "tribology", "reproducibility"],
         "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
         "contents": contents,
+        **extra,
     }
+    if significant_digits is not None:
+        meta["description"] += " " + quantization_note(significant_digits)
+    return meta
 
 
 def readme(meta: dict) -> str:
@@ -210,6 +236,10 @@ def readme(meta: dict) -> str:
         "Every NetCDF file carries `units` and `long_name` on each variable and, for a case, its full",
         "configuration (`case_config_yaml`) and that text's SHA-256 (`case_config_sha256`).",
         "",
+    ]
+    if "quantization" in meta:
+        lines += [quantization_note(meta["quantization"]["significant_digits"]), ""]
+    lines += [
         "## Reuse",
         "",
         "Read a case with xarray: `xarray.load_dataset('cases/fig08a.nc')`.",
@@ -233,7 +263,13 @@ def _zipinfo(name: str) -> zipfile.ZipInfo:
     return zi
 
 
-def build_archive(cfg: Config, config_path, results, out, git_revision: str = "unknown") -> Path:
+def archive_digits(cfg: Config):
+    """``archive: significant_digits`` of the configuration, or None (lossless)."""
+    return (cfg.data.get("archive") or {}).get("significant_digits")
+
+
+def build_archive(cfg: Config, config_path, results, out, git_revision: str = "unknown",
+                  significant_digits: int | None = None, digits_label: str = "--significant-digits") -> Path:
     """Write the dataset archive of a run.
 
     Parameters
@@ -248,14 +284,41 @@ def build_archive(cfg: Config, config_path, results, out, git_revision: str = "u
         The zip file to write (atomically: a temporary file, then a rename).
     git_revision : str
         Recorded in the metadata.
+    significant_digits : int, optional
+        Quantise the float time series of every case file to this many significant decimal
+        digits (:func:`hipdyn.io.quantize.quantize_case`); None (the default) packs the files as they are.  It
+        must be at least ``ceil(-log10(rtol)) + 1`` for the tightest solver rtol of every
+        case (:func:`hipdyn.io.quantize.check_digits`).  The sizes and SHA-256 in ``metadata.json`` and
+        ``SHA256SUMS`` are those of the files as packed.
+    digits_label : str
+        How refusals name the digits (the option or configuration key they came from).
 
     Returns
     -------
     Path of the archive.
     """
     files = collect(cfg, results)
+    out = Path(out)
+    if significant_digits is None:
+        return _pack(cfg, config_path, files, out, git_revision)
+    try:
+        check_digits(significant_digits, files, digits_label)
+    except QuantizationError as exc:
+        raise ArchiveError(str(exc)) from None
+    out.parent.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix=".hipdyn-quantize-", dir=out.parent) as scratch:
+        packed = dict(files)
+        for m in files:
+            if m.startswith("cases/"):
+                packed[m] = quantize_case(files[m], Path(scratch) / m.replace("/", "_"), significant_digits)
+        return _pack(cfg, config_path, packed, out, git_revision, significant_digits)
+
+
+def _pack(cfg: Config, config_path, files: dict[str, Path], out: Path, git_revision: str,
+          significant_digits: int | None = None) -> Path:
+    """Write the zip of ``files`` (archive path -> file), the texts and the manifest."""
     config_bytes = Path(config_path).read_bytes()
-    meta = metadata(cfg, files, git_revision)
+    meta = metadata(cfg, files, git_revision, significant_digits)
     texts = {
         CONFIG_MEMBER: config_bytes,
         README_MEMBER: readme(meta).encode(),
@@ -265,7 +328,6 @@ def build_archive(cfg: Config, config_path, results, out, git_revision: str = "u
     sums.update({m: hashlib.sha256(b).hexdigest() for m, b in texts.items()})
     manifest = "".join(f"{h}  {m}\n" for m, h in sorted(sums.items())).encode()
 
-    out = Path(out)
     with atomic_path(out) as tmp:
         with zipfile.ZipFile(tmp, "w") as zf:
             for m in sorted(texts):
