@@ -172,7 +172,8 @@ figures:
 # Parameter studies (beyond the article): `snakemake -j2 studies` runs them (not part of
 # `rule all`).  Each study expands into the full grid of its parameters, one job per point,
 # gathered into results/studies/<study>.nc and drawn by notebooks/study_<study>.ipynb.
-# They use the compiled engine (the twin of solve_ivp RK45; see benchmarks/RESULTS.md).
+# They use the compiled engine with the fast arithmetic (plain loops: the same method, other
+# roundings; docs/model.md, section 7, and benchmarks/RESULTS.md).
 studies:
   clearance_cup:
     description: peak and cycle-mean contact pressure and friction moment over radial clearance and cup radius
@@ -180,14 +181,14 @@ studies:
     initial_gap_um: 0.1
     # at c = 25 um the static Hertz penetration under the 3 kN peak is ~2.6 um, 10.5 % of c:
     # physics, not a blow-up, so the penetration bound is raised for this study
-    overrides: {solver: {engine: compiled, max_penetration_fraction: 0.2}}
+    overrides: {solver: {engine: compiled, arithmetic: fast, max_penetration_fraction: 0.2}}
     parameters:
       geometry.radial_clearance_um: [25.0, 50.0, 75.0, 100.0, 150.0]
       geometry.cup_radius_mm: [14.0, 16.0, 20.0, 25.0]
   friction_unstated:
     description: sensitivity to the Stribeck velocity v0 and decay xi, which the article does not state
     base: fig08a
-    overrides: {solver: {engine: compiled}}
+    overrides: {solver: {engine: compiled, arithmetic: fast}}
     parameters:
       friction.stribeck_velocity_m_per_s: [1.0e-4, 3.0e-4, 1.0e-3, 3.0e-3, 1.0e-2]
       friction.decay_s_per_m: [10.0, 30.0, 100.0, 300.0, 1000.0]
@@ -201,7 +202,7 @@ studies:
     # its figure draws Figs. 8d and 10a from the point datasets: keep every point's time series
     # (an item is one variant's 11 cases, so a chunk of 50 points holds 5 variants)
     keep_timeseries: true
-    overrides: {solver: {engine: compiled}}
+    overrides: {solver: {engine: compiled, arithmetic: fast}}
     variants: &model_variants
       default: &reading_default {}
       printed_damping: {contact: {damping_law: printed}}          # Eq. 17 as printed
@@ -228,7 +229,7 @@ studies:
       Eq. 19 twice) on fig08a, fig08d and fig11: 588 points, 0.74 s of CPU each (measured): about
       4 min with -j2 on an idle 2-core machine, 16 min with -j1 on a shared one
     cases: [fig08a, fig08d, fig11]
-    overrides: {solver: {engine: compiled}}
+    overrides: {solver: {engine: compiled, arithmetic: fast}}
     variants:
       default: *reading_default
       alpha_dot_printed: *reading_alpha_dot
@@ -243,7 +244,7 @@ studies:
       v0 (1e-4 to 1e-1 m/s, 7 log-spaced values) under the Coulomb law regularised over v0,
       which has no xi, on fig08a, fig08d and fig11: 21 points, 6 s of CPU in all (measured)
     cases: [fig08a, fig08d, fig11]
-    overrides: {solver: {engine: compiled}}
+    overrides: {solver: {engine: compiled, arithmetic: fast}}
     variants:
       coulomb_tanh: *reading_coulomb
     parameters:
@@ -256,7 +257,7 @@ studies:
       Table 2's P_dyn/P_qs and every summary of its six cases over the span 0-0.12 s, 4 members
       at each of eps = 1e-15, 1e-12, 1e-9: 72 points, 24 s of CPU in all (measured)
     cases: [table2_R14_c50, table2_R16_c50, table2_R20_c30, fig08a, table2_R20_c100, table2_R25_c50]
-    overrides: {solver: {engine: compiled}, time: {end_s: 0.12}}
+    overrides: {solver: {engine: compiled, arithmetic: fast}, time: {end_s: 0.12}}
     ensemble:
       members: 4
       perturbation: {initial_position_relative: [1.0e-15, 1.0e-12, 1.0e-9]}
@@ -267,7 +268,7 @@ studies:
       points, 0.65 s of CPU each (measured): about 4 min with -j2 on an idle 2-core machine, 19
       min with -j1 on a shared one
     cases: [fig08a, fig08b, fig08c, fig08d, fig11, fig12_low_friction]
-    overrides: {solver: {engine: compiled}}
+    overrides: {solver: {engine: compiled, arithmetic: fast}}
     variants: *model_variants
     ensemble:
       members: 4
@@ -275,7 +276,7 @@ studies:
   convergence:
     description: solver tolerance and maximum contact step, up to the article's 1e-8 / 1e-7 s, over the first load peak
     base: fig08a
-    overrides: {time: {end_s: 0.12}, solver: {engine: compiled}}
+    overrides: {time: {end_s: 0.12}, solver: {engine: compiled, arithmetic: fast}}
     parameters:
       solver.contact.rtol: [1.0e-4, 1.0e-5, 1.0e-6, 1.0e-7, 1.0e-8]
       solver.contact.max_step_s: [1.0e-5, 1.0e-6, 1.0e-7]
