@@ -26,7 +26,9 @@ from hipdyn.config.schema import SCHEMA, resolve
 from helpers import ROOT
 
 DOCS = ROOT / "docs"
-PACKAGES = ["model", "engines", "config", "analysis", "io", "figures", "cli"]
+#: the API page of a module documented on another module's page
+PAGES = {"claims_at_fit": "calibrate"}
+PACKAGES = ["model", "engines", "config", "analysis", "io", "figures", "cli", "calibrate", "claims_at_fit"]
 
 
 @pytest.fixture(scope="module")
@@ -123,7 +125,7 @@ def test_api_reference_documents_every_public_module(site):
         if hasattr(module, "__path__"):
             names += [f"{module.__name__}.{m.name}" for m in pkgutil.iter_modules(module.__path__)
                       if not m.name.startswith("_")]
-        page = (site / "api" / f"{sub}.html").read_text()
+        page = (site / "api" / f"{PAGES.get(sub, sub)}.html").read_text()
         missing += [n for n in names if f'id="module-{n}"' not in page]
     assert not missing, "modules missing from the API reference: " + ", ".join(missing)
     contact = (site / "api" / "model.html").read_text()

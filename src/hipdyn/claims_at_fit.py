@@ -6,7 +6,7 @@ points within the tolerance spanning more than a decade), Table 2 does not fix t
 the claims are evaluated along the valley: at the refined fit and at up to ``n_valley`` grid
 points of the valley spread over it in log v0 and log xi.  Each point runs the cases of
 Figs. 8-12 over the whole cycle (compiled engine) and evaluates C1-C12
-(:func:`hipdyn.analysis.claims.evaluate_claims`).
+(:func:`hipdyn.analysis.claims.evaluate_claims`)::
 
     python -m hipdyn.claims_at_fit results/calibration/*.nc    # -> results/calibration/claims_at_fit.nc
 """
