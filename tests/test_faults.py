@@ -479,7 +479,7 @@ def test_unreadable_input_dataset_is_one_line(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("step, expected", [
-    ("nan", "--step-s: nan must be a finite step > 0 and <= the period (1 s)"),
+    ("nan", "argument --step-s: 'nan' is not a finite number"),  # refused by the option's type
     ("-0.001", "--step-s: -0.001 must be a finite step > 0"),
     ("1e-12", "--step-s: 1e-12 s gives 1e+12 samples over the period, more than the bound of 2e+07 samples"),
 ])
@@ -487,7 +487,10 @@ def test_inputs_step_is_checked(tmp_path, capsys, step, expected):
     from hipdyn import cli
 
 
-    rc = cli.main(["inputs", "--config", str(SMALL), "--step-s", step, "--out", str(tmp_path / "i.nc")])
+    try:
+        rc = cli.main(["inputs", "--config", str(SMALL), "--step-s", step, "--out", str(tmp_path / "i.nc")])
+    except SystemExit as exc:  # argparse's refusal of the option's value
+        rc = exc.code
     err = capsys.readouterr().err.strip().splitlines()
     assert rc == 2 and len(err) == 1 and expected in err[0], err
     assert not (tmp_path / "i.nc").exists()
