@@ -184,7 +184,8 @@ def test_a_stiff_light_head_fails_within_seconds(config_data, engine):
         config_data,
         stiff={
             "material": {"youngs_modulus_Pa": 1.0e15, "density_kg_per_m3": 1.0e-3},
-            "solver": {"engine": engine, "max_wall_time_s": 60.0},
+            # the wall budget far above the seconds the rule needs, also with a cold JIT cache
+            "solver": {"engine": engine, "max_wall_time_s": 900.0},
         },
     ).case("stiff")
     with pytest.raises(SimulationError) as err:

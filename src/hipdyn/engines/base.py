@@ -14,13 +14,14 @@ over an accepted step in the segment's direction: from delta <= 0 to delta > 0 i
 (impact), from delta >= 0 to delta < 0 in contact (separation).  The event time is the root
 of delta on the step's dense output (Brent's method, tolerance 4 eps (1 + |t|)), moved, when
 it lies on the side the event leaves or on zero, by one, two, four, ... tolerances until
-delta is on the side the event leads to.  So each segment starts strictly on its own side:
-a free flight at delta < 0, a contact at delta > 0.  Without the move a separation root can
-lie a rounding error inside the cup (delta = +3.6e-18 m, say): at a grazing separation the
-head dips away and comes back within one free-flight step, the step penetrates at both ends
-and shows no sign change, and neither "no event" (the head flies through the wall) nor
-"re-enter at the step's start" (contact and free flight then alternate at one instant for
-ever) is right.  With the move the first free-flight step starts outside and the re-entry is
+delta is on the side the event leads to (at the latest the step's end, whose state is then
+the event state: the crossing rule puts it on that side).  So each segment starts strictly
+on its own side: a free flight at delta < 0, a contact at delta > 0.  Without the move a
+separation root can lie a rounding error inside the cup (delta = +3.6e-18 m, say): at a
+grazing separation the head dips away and comes back within one free-flight step, the step
+penetrates at both ends and shows no sign change, and neither "no event" (the head flies
+through the wall) nor "re-enter at the step's start" (contact and free flight then alternate
+at one instant for ever) is right.  With the move the first free-flight step starts outside and the re-entry is
 an ordinary sign change.
 
 No configuration may spend its budgets at one instant: :data:`STALL_EVENTS` events within

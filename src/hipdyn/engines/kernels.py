@@ -961,7 +961,8 @@ def _make_advance(ARITH):
                     rec_t[n] = t
                     rec_z[n, :] = y
                     ist[I_REC] = n + 1
-                _dense_eval(t_out, t_old, h, y_old, Q, y, tmp[1], arith)
+                if t_out < t:  # else y is the step's end state, on the new side by the crossing rule
+                    _dense_eval(t_out, t_old, h, y_old, Q, y, tmp[1], arith)
                 st[S_T] = t_out
                 return EVENT
             n = ist[I_REC]

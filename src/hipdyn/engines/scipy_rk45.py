@@ -146,7 +146,8 @@ def _recording(method: str = "RK45"):
                 rec.output(sol, t_out)
             if root is not None:
                 self.t = root
-                self.y = sol(root)
+                # at the step's end the state is the step's own, on the new side by the crossing rule
+                self.y = sol(root) if root < t else self.y.copy()
                 self.t_bound = root
                 rec.event = (root, self.y)
             return True, None
