@@ -200,10 +200,11 @@ $defs:
             enum: [solve_ivp, compiled]
           method:
             description: >-
-              the solve_ivp engine's method: scipy's RK45, or Runge-Kutta-Fehlberg 4(5) with the article's step
-              halving (RKF45, hipdyn.engines.rkf45). Cross-check: RKF45 needs engine solve_ivp
+              the solve_ivp engine's method: scipy's RK45, Runge-Kutta-Fehlberg 4(5) with the article's step
+              halving (RKF45, hipdyn.engines.rkf45), or scipy's DOP853 (Dormand-Prince 8(5,3)). Cross-check: RKF45
+              and DOP853 need engine solve_ivp
             type: string
-            enum: [RK45, RKF45]
+            enum: [RK45, RKF45, DOP853]
           arithmetic:
             description: >-
               the compiled engines' sums: scipy (the twin of scipy's RK45 arithmetic, bit for bit with the solve_ivp

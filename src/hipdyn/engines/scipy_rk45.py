@@ -73,9 +73,10 @@ class _Budget(Exception):
         self.kind, self.value = kind, value
 
 
-#: the methods of ``solver.method``: scipy's RK45 (Dormand-Prince 5(4)) and the article's
-#: Runge-Kutta-Fehlberg 4(5) with step halving (:class:`hipdyn.engines.rkf45.RKF45`)
-METHODS = ("RK45", "RKF45")
+#: the methods of ``solver.method``: scipy's RK45 (Dormand-Prince 5(4)), the article's
+#: Runge-Kutta-Fehlberg 4(5) with step halving (:class:`hipdyn.engines.rkf45.RKF45`) and scipy's
+#: DOP853 (Dormand-Prince 8(5,3), the higher-order pair the accuracy benchmark compares)
+METHODS = ("RK45", "RKF45", "DOP853")
 
 
 @functools.cache
@@ -88,6 +89,8 @@ def _recording(method: str = "RK45"):
 
     if method == "RKF45":
         from .rkf45 import RKF45 as base
+    elif method == "DOP853":
+        from scipy.integrate import DOP853 as base
     elif method == "RK45":
         base = RK45
     else:

@@ -234,8 +234,9 @@ class Solver:
     """Integration settings of one case.
 
     ``engine``: ``"solve_ivp"`` or ``"compiled"``; ``method``: the Runge-Kutta pair of the
-    solve_ivp engine, ``"RK45"`` (Dormand-Prince 5(4), scipy's) or ``"RKF45"`` (Fehlberg
-    4(5) with the article's step halving); the compiled engine is RK45 only.
+    solve_ivp engine, ``"RK45"`` (Dormand-Prince 5(4), scipy's), ``"RKF45"`` (Fehlberg
+    4(5) with the article's step halving) or ``"DOP853"`` (scipy's Dormand-Prince 8(5,3));
+    the compiled engine is RK45 only.
     ``arithmetic``: the compiled engines' sums, ``"scipy"`` (the twin of scipy's, bit for bit
     where the machine allows) or ``"fast"`` (plain loops: scipy's method, other roundings);
     the solve_ivp engine always computes scipy's.
