@@ -50,7 +50,7 @@ defaults:
     output_step_s: 1.0e-5
   solver:
     engine: solve_ivp              # scipy.integrate.solve_ivp | compiled (the numba twin of RK45)
-    method: RK45                   # solve_ivp's method: RK45 | RKF45 (the article's Fehlberg with step halving)
+    method: RK45                   # solve_ivp's method: RK45 | RKF45 (the article's Fehlberg with step halving) | DOP853
     arithmetic: scipy              # compiled engines' sums: scipy (bit for bit with solve_ivp) | fast (plain loops)
     free:                          # free flight
       rtol: 1.0e-6
