@@ -661,6 +661,7 @@ def _cmd_wear(args):
     from .engines.base import SimulationError, blas_core
     from .engines.driver import arithmetic_used
     from .engines.spatial import default_engine
+    from .io.atomic import free_bytes
     from .io.netcdf import write_netcdf
     from .io.spatial_dataset import spatial_dataset, wear_dataset
     from .model.materials import COUPLES
@@ -680,7 +681,7 @@ def _cmd_wear(args):
         if not getattr(args, key) > 0:
             raise ConfigError(f"--{key.replace('_', '-')}: {getattr(args, key)!r} must be > 0")
     check_wear_resources(args.cycles, base.cycle.period, args.output_step_s, args.contact_max_step_s,
-                         ("--cycles", "--output-step-s", "--contact-max-step-s"), _free_bytes(Path(args.results)))
+                         ("--cycles", "--output-step-s", "--contact-max-step-s"), free_bytes(Path(args.results)))
     if not args.head_diameter_mm > 0:
         raise ConfigError(f"--head-diameter-mm: {args.head_diameter_mm!r} must be > 0")
     if args.radial_clearance_um is not None and not 0 < args.radial_clearance_um <= 1000:
@@ -730,19 +731,6 @@ def _cmd_wear(args):
     print(f"{args.case} ({args.couple}): {r['volume_per_million'] * 1e9:.4g} mm3 per million cycles "
           f"(cycle {r['steady_cycle']}, change from the previous cycle {r['settling']:.2%}); wall {traj.wall_time:.1f} s")
     return 0
-
-
-def _free_bytes(folder: Path) -> float | None:
-    """Free bytes on the file system of ``folder`` (or of its nearest existing parent)."""
-    import shutil
-
-    for f in (folder, *folder.absolute().parents):
-        if f.exists():
-            try:
-                return float(shutil.disk_usage(f).free)
-            except OSError:
-                return None
-    return None
 
 
 def _cmd_spatial_case(args):

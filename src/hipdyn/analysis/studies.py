@@ -204,6 +204,19 @@ def gather(study: Study, summaries: dict[str, dict], probe_time: float = 0.11) -
     return ds
 
 
+def _published_and_overrides(study, variants, rows) -> dict:
+    """The data variables every variants-kind study dataset shares: Table 2's published
+    P_dyn / P_qs per row and each variant's case override as YAML."""
+    return {
+        "p_dyn_over_p_qs_published": (
+            "table2_row", np.array([r["p_dyn_MPa"] / r["p_qs_MPa"] for r in rows], float),
+            {"units": "1", "long_name": "published P_max dynamic / quasi-static (Askari et al. 2014, Table 2)"}),
+        "variant_override": ("variant", np.array([yaml.safe_dump(study.variants[v], sort_keys=True).strip()
+                                                  for v in variants], dtype=object).astype(str),
+                             {"long_name": "the variant's case override (YAML)"}),
+    }
+
+
 def gather_variants(study: VariantStudy, summaries: dict[str, dict], table2_rows: list,
                     probe_time: float = 0.11) -> xr.Dataset:
     """One Dataset of a model-variants study: the article's claims per variant (and grid point
@@ -268,12 +281,7 @@ def gather_variants(study: VariantStudy, summaries: dict[str, dict], table2_rows
     data_vars["claim_numbers"] = (block + ("claim",), texts.astype(str), {"long_name": "the numbers behind the verdict, with units"})
     data_vars["p_dyn_over_p_qs"] = (block + ("table2_row",), ratio,
                                     {"units": "1", "long_name": f"P_max dynamic / quasi-static at t = {probe_time:g} s (Table 2)"})
-    data_vars["p_dyn_over_p_qs_published"] = (
-        "table2_row", np.array([r["p_dyn_MPa"] / r["p_qs_MPa"] for r in rows], float),
-        {"units": "1", "long_name": "published P_max dynamic / quasi-static (Askari et al. 2014, Table 2)"})
-    data_vars["variant_override"] = ("variant", np.array([yaml.safe_dump(study.variants[v], sort_keys=True).strip()
-                                                          for v in variants], dtype=object).astype(str),
-                                     {"long_name": "the variant's case override (YAML)"})
+    data_vars.update(_published_and_overrides(study, variants, rows))
     coords = {
         "variant": ("variant", np.array(variants, dtype=object).astype(str), {"long_name": "model variant"}),
         **{dim_name(k): parameter_coordinate(k, v) for k, v in study.sweep.items()},
@@ -392,12 +400,7 @@ def gather_ensemble(study: EnsembleStudy, summaries: dict[str, dict], table2_row
                                          {"long_name": "the members' verdicts, each with its number of members"})
     with_spread("p_dyn_over_p_qs", "table2_row", ratio,
                 {"units": "1", "long_name": f"P_max dynamic / quasi-static at t = {probe_time:g} s (Table 2)"})
-    data_vars["p_dyn_over_p_qs_published"] = (
-        "table2_row", np.array([r["p_dyn_MPa"] / r["p_qs_MPa"] for r in rows], float),
-        {"units": "1", "long_name": "published P_max dynamic / quasi-static (Askari et al. 2014, Table 2)"})
-    data_vars["variant_override"] = ("variant", np.array([yaml.safe_dump(study.variants[v], sort_keys=True).strip()
-                                                          for v in variants], dtype=object).astype(str),
-                                     {"long_name": "the variant's case override (YAML)"})
+    data_vars.update(_published_and_overrides(study, variants, rows))
     coords = {
         "variant": ("variant", np.array(variants, dtype=object).astype(str), {"long_name": "model variant"}),
         ENSEMBLE_DIM: (ENSEMBLE_DIM, np.array(epsilons, float),

@@ -52,7 +52,7 @@ from pathlib import Path, PurePosixPath
 
 from .. import DOI, REFERENCE, __version__
 from ..config import Config, ConfigError, load_config
-from .atomic import OutputError, alive, atomic_path, check_target, free_space
+from .atomic import OutputError, alive, atomic_path, check_target, free_bytes, free_space
 from .cases import checked_case
 from .provenance import ProvenanceError, sha256
 from .quantize import (
@@ -459,19 +459,6 @@ def _extract_checked(zf, zi, sums, target: Path, archive: Path):
         )
 
 
-def _free(folder) -> float | None:
-    """Free bytes where ``folder`` is (or would be made), or None when unknown or not given."""
-    if folder is None:
-        return None
-    for f in (Path(folder), *Path(folder).absolute().parents):
-        if f.exists():
-            try:
-                return float(shutil.disk_usage(f).free)
-            except OSError:
-                return None
-    return None
-
-
 def verify(path, workdir=None) -> dict[str, Path]:
     """Check an archive completely; with ``workdir``, extract every member into it.
 
@@ -498,7 +485,7 @@ def verify(path, workdir=None) -> dict[str, Path]:
         raise ArchiveError(f"{str(path)!r}: not a zip archive") from None
     with zf:
         members = _members(zf)
-        _check_bounds(path, members, _free(workdir))
+        _check_bounds(path, members, free_bytes(workdir))
         if MANIFEST not in members:
             raise ArchiveError(f"{MANIFEST}: missing from {path.name} (no manifest, nothing can be checked)")
         try:

@@ -209,3 +209,17 @@ def write_json(data: dict, path) -> Path:
     with atomic_path(path) as tmp:
         Path(tmp).write_text(json.dumps(data, indent=1, allow_nan=True) + "\n")
     return Path(path)
+
+
+def free_bytes(folder) -> float | None:
+    """Free bytes on the file system where ``folder`` is (or would be made: its nearest
+    existing parent), or None when ``folder`` is None or the space cannot be read."""
+    if folder is None:
+        return None
+    for f in (Path(folder), *Path(folder).absolute().parents):
+        if f.exists():
+            try:
+                return float(shutil.disk_usage(f).free)
+            except OSError:
+                return None
+    return None
