@@ -83,6 +83,14 @@ MAX_STUDY_POINTS = 20_000
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_]*\Z")  # \Z: no final newline, which $ allows
 
 
+def _check_keys(where: str, spec: dict, allowed) -> None:
+    """Refuse, in one line, the first key of the mapping ``spec`` at ``where`` that is not in
+    ``allowed``."""
+    for key, value in spec.items():
+        if key not in allowed:
+            raise ConfigError(f"{where}.{key}: unknown key (value {value!r}); allowed: {', '.join(sorted(allowed))}")
+
+
 def _nest(dotted: str, value) -> dict:
     out = value
     for part in reversed(dotted.split(".")):
@@ -206,9 +214,7 @@ class Study(_Chunking):
         where = f"studies.{name}"
         if not isinstance(spec, dict):
             raise ConfigError(f"{where}: {spec!r} must be a mapping")
-        for key, value in spec.items():
-            if key not in STUDY_KEYS:
-                raise ConfigError(f"{where}.{key}: unknown key (value {value!r}); allowed: {', '.join(sorted(STUDY_KEYS))}")
+        _check_keys(where, spec, STUDY_KEYS)
         if spec.get("base") not in cases:
             raise ConfigError(f"{where}.base: {spec.get('base')!r} is not in cases")
         params = _checked_parameters(where, spec.get("parameters"))
@@ -280,11 +286,7 @@ class VariantStudy(_Chunking):
 
     def __init__(self, name: str, spec: dict, cases: dict):
         where = f"studies.{name}"
-        for key, value in spec.items():
-            if key not in VARIANT_STUDY_KEYS:
-                raise ConfigError(
-                    f"{where}.{key}: unknown key (value {value!r}); allowed: {', '.join(sorted(VARIANT_STUDY_KEYS))}"
-                )
+        _check_keys(where, spec, VARIANT_STUDY_KEYS)
         self.name = name
         self.cases = _checked_cases(where, spec.get("cases"), cases)
         self.variants = _checked_variants(where, spec.get("variants"))
@@ -378,11 +380,7 @@ class EnsembleStudy(_Chunking):
 
     def __init__(self, name: str, spec: dict, cases: dict, default_initial: dict):
         where = f"studies.{name}"
-        for key, value in spec.items():
-            if key not in ENSEMBLE_STUDY_KEYS:
-                raise ConfigError(
-                    f"{where}.{key}: unknown key (value {value!r}); allowed: {', '.join(sorted(ENSEMBLE_STUDY_KEYS))}"
-                )
+        _check_keys(where, spec, ENSEMBLE_STUDY_KEYS)
         self.name = name
         self.cases = _checked_cases(where, spec.get("cases"), cases)
         self.variants = _checked_variants(where, spec["variants"]) if "variants" in spec else {"default": {}}
@@ -450,19 +448,14 @@ def _checked_ensemble(where: str, spec) -> tuple[int, list[float]]:
     """An ensemble study's ``ensemble`` block: (members, relative perturbations), checked."""
     if not isinstance(spec, dict):
         raise ConfigError(f"{where}: {spec!r} must be a mapping with members and perturbation")
-    for key, value in spec.items():
-        if key not in ENSEMBLE_KEYS:
-            raise ConfigError(f"{where}.{key}: unknown key (value {value!r}); allowed: {', '.join(sorted(ENSEMBLE_KEYS))}")
+    _check_keys(where, spec, ENSEMBLE_KEYS)
     n = spec.get("members")
     if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= MAX_MEMBERS:
         raise ConfigError(f"{where}.members: {n!r} must be a whole number from 1 to {MAX_MEMBERS}")
     pert = spec.get("perturbation")
     if not isinstance(pert, dict) or not pert:
         raise ConfigError(f"{where}.perturbation: {pert!r} must be a mapping with {', '.join(sorted(PERTURBATION_KEYS))}")
-    for key, value in pert.items():
-        if key not in PERTURBATION_KEYS:
-            raise ConfigError(f"{where}.perturbation.{key}: unknown key (value {value!r}); "
-                              f"allowed: {', '.join(sorted(PERTURBATION_KEYS))}")
+    _check_keys(f"{where}.perturbation", pert, PERTURBATION_KEYS)
     key = f"{where}.perturbation.{ENSEMBLE_DIM}"
     eps = pert.get(ENSEMBLE_DIM)
     if not isinstance(eps, list) or not eps:
