@@ -13,21 +13,17 @@ threshold.  Results: benchmarks/RESULTS.md ("Convergence of the claim numbers pe
 from __future__ import annotations
 
 import argparse
-import copy
 import math
-import time
 from pathlib import Path
 
 import yaml
 
 from hipdyn.analysis import claims
-from hipdyn.config import Config
-from hipdyn.engines.driver import simulate
-from hipdyn.io.case_dataset import to_dataset
+from hipdyn.claims_at_fit import evaluate_point
+from hipdyn.config.schema import deep_merge
 
 ROOT = Path(__file__).resolve().parents[1]
 READINGS = {"corrected": {}, "printed": {"kinematics": {"alpha_dot": "printed"}}}
-CASES = ["fig08a", "fig08b", "fig08c", "fig08d", "fig11", "fig12_low_friction"]
 
 #: the thresholds of each claim's main number (claims.py's constants), for the distance
 THRESHOLDS = {
@@ -40,36 +36,24 @@ THRESHOLDS = {
 }
 
 
-def _data(reading: dict, tight: bool) -> dict:
-    data = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
-    for section in ("studies", "wear", "wear_study", "table2"):
-        data.pop(section, None)
-    data["cases"] = {n: data["cases"][n] for n in CASES}
-    d = data["defaults"]
-    for key, sub in reading.items():
-        d[key].update(sub)
-    d["solver"]["engine"] = "compiled"
-    if tight:
-        for mode in ("free", "contact"):
-            d["solver"][mode]["rtol"] = d["solver"][mode]["rtol"] / 10
-        d["solver"]["contact"]["max_step_s"] = d["solver"]["contact"]["max_step_s"] / 10
-    return data
+def _tightened(cfg_data: dict) -> dict:
+    """The solver override that tightens rtol (free and contact) and the contact max step of
+    ``cfg_data``'s defaults tenfold."""
+    s = cfg_data["defaults"]["solver"]
+    return {"solver": {"free": {"rtol": s["free"]["rtol"] / 10},
+                       "contact": {"rtol": s["contact"]["rtol"] / 10, "max_step_s": s["contact"]["max_step_s"] / 10}}}
 
 
 def claim_numbers(reading: dict, tight: bool) -> tuple[dict, dict, float]:
-    cfg = Config(copy.deepcopy(_data(reading, tight)), root=ROOT / "config")
-    t0 = time.perf_counter()
-    ds = {}
-    for name in CASES:
-        try:
-            ds[name] = to_dataset(simulate(cfg.case(name)), cfg.analysis, spectra=False, rev="bench")
-        except Exception as exc:  # a failed case is reported, its claims are not evaluated
-            print(f"  {name}: {exc}")
-    wall = time.perf_counter() - t0
-    fig8 = {k: ds.get(k) for k in CASES[:4]}
-    results = claims.evaluate_claims(fig8, ds.get("fig08d"), ds.get("fig11"), ds.get("fig08a"),
-                                     ds.get("fig12_low_friction"))
-    return {r.id: r.value for r in results}, {r.id: r.verdict for r in results}, wall
+    """The claims on the cases of Figs. 8-12 under ``reading`` at the configured v0 and xi
+    (:func:`hipdyn.claims_at_fit.evaluate_point`), tightened tenfold with ``tight``."""
+    cfg_data = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    override = deep_merge(reading, _tightened(cfg_data)) if tight else reading
+    f = cfg_data["defaults"]["friction"]
+    r = evaluate_point(cfg_data, override, f["stribeck_velocity_m_per_s"], f["decay_s_per_m"])
+    if r["failures"]:
+        print(f"  {r['failures']}")
+    return {c: v for c, (v, _) in r["claims"].items()}, {c: vd for c, (_, vd) in r["claims"].items()}, r["wall_s"]
 
 
 def main(argv=None):
