@@ -1,6 +1,6 @@
-"""Small inputs that would ask for unbounded work, and inputs that used to end in a
-traceback: each is refused with one line naming the file or key (config/README.md lists
-the bounds).  Every case runs through the command line (:func:`hipdyn.cli.main`), in a few
+"""Small inputs that would ask for unbounded work, and inputs that would end in a
+traceback without their checks: each is refused with one line naming the file or key
+(config/README.md lists the bounds).  Every case runs through the command line (:func:`hipdyn.cli.main`), in a few
 seconds in all."""
 
 from __future__ import annotations

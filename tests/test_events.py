@@ -4,8 +4,9 @@ The regression case is the article's case d (Fig. 8d) under the printed Eq. 13 (
 the spin alone): at t = 1.896 ms the head separates at a grazing angle with delta' = -0.019 m/s
 while the load pushes it back, and comes back into contact 9.7 us later, inside one
 free-flight step of 10 us.  The separation root lies a rounding error on either side of
-delta = 0; on the penetrating side the engines used to alternate contact and free flight at
-that one instant until the step budget ran out.
+delta = 0; left on the penetrating side, it starts a free flight "in contact", and an engine
+that re-enters contact at that step's start alternates contact and free flight at that one
+instant until the step budget runs out.
 """
 
 from __future__ import annotations
@@ -178,7 +179,7 @@ def test_progress_guard_fails_steps_that_cannot_finish(config_data):
 @pytest.mark.parametrize("engine", ["compiled", "solve_ivp"])
 def test_a_stiff_light_head_fails_within_seconds(config_data, engine):
     """E = 1e15 Pa and a head of 3e-8 kg: contacts of a nanosecond and ~1e-12 s steps, a
-    valid configuration that used to run into the one-hour wall budget."""
+    valid configuration that, without the no-progress rule, runs into the one-hour wall budget."""
     pytest.importorskip("numba") if engine == "compiled" else None
     case = make_config(
         config_data,
