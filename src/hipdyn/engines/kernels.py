@@ -225,6 +225,27 @@ def omega(t, p):
     return p[P_OMEGA_COEF] * math.sin(p[P_W] * t)
 
 
+@njit(**_JIT_INLINE)
+def _mu_of_speed(a, p):
+    """The friction coefficient |mu| at the sliding speed ``a`` = |v_t| >= 0 [m s-1] (Eqs.
+    19-20) by ``friction.law`` (code ``P_LAW``): 0 Stribeck, 1 Stribeck as printed (the
+    low-speed branch times |v_t|), 2 c_d tanh(|v_t| / v0); shared by the planar and spatial
+    right-hand sides, the operations of :mod:`hipdyn.model.contact`."""
+    v0 = p[P_V0]
+    cf = p[P_CF]
+    cd = p[P_CD]
+    law = p[P_LAW]
+    if law == 2.0:  # coulomb_tanh
+        return cd * math.tanh(a / v0)
+    if a < v0:
+        d = a - v0
+        mu = cf * (1.0 - d * d * p[P_INV_V0SQ])
+        if law == 1.0:  # stribeck_printed: times v_t, not sgn(v_t)
+            mu = mu * a
+        return mu
+    return cd + (cf - cd) * math.exp(-p[P_XI] * (a - v0))
+
+
 @njit(**_JIT)
 def _rhs(mode, t, y, p, out):
     """Right-hand side of the state ``y`` into ``out`` [m s-1, m s-2]: :func:`_rhs_vals`."""
@@ -268,19 +289,7 @@ def _make_rhs_vals(FAST):
             rel = rel * x * x
         vt = rel + p[P_RJ] * omega(t, p)
         a = vt if vt >= 0.0 else -vt
-        v0 = p[P_V0]
-        cf = p[P_CF]
-        cd = p[P_CD]
-        law = p[P_LAW]
-        if law == 2.0:  # coulomb_tanh
-            mu = cd * math.tanh(a / v0)
-        elif a < v0:
-            d = a - v0
-            mu = cf * (1.0 - d * d * p[P_INV_V0SQ])
-            if law == 1.0:  # stribeck_printed: times v_t, not sgn(v_t)
-                mu = mu * a
-        else:
-            mu = cd + (cf - cd) * math.exp(-p[P_XI] * (a - v0))
+        mu = _mu_of_speed(a, p)
         if p[P_TWICE] != 0.0:  # Eq. 19 as printed: F_t = -|mu| F_n
             ft = -mu * fn
         else:

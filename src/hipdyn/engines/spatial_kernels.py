@@ -65,19 +65,13 @@ from .kernels import (
     MIN_FACTOR,
     OUT_OF_BOUNDS,
     P_C,
-    P_CD,
-    P_CF,
     P_DAMP,
     P_INV_M,
-    P_INV_V0SQ,
     P_K,
-    P_LAW,
     P_M,
     P_OMEGA_COEF,
     P_RJ,
-    P_V0,
     P_W,
-    P_XI,
     RK_C,
     RK_P,
     RK_TAB,
@@ -92,6 +86,7 @@ from .kernels import (
     _dense_eval,
     _dense_q,
     _fma,
+    _mu_of_speed,
     _npmax,
     _penetration,
     _pymax,
@@ -288,19 +283,7 @@ def _rhs6(mode, t, x, yy, vx, vy, z, vz, p, q):
     sz = sz - sn * nz
     a = math.sqrt(sx * sx + sy * sy + sz * sz)
     if a > 0.0:
-        v0 = p[P_V0]
-        cf = p[P_CF]
-        cd = p[P_CD]
-        law = p[P_LAW]
-        if law == 2.0:  # coulomb_tanh
-            mu = cd * math.tanh(a / v0)
-        elif a < v0:
-            d = a - v0
-            mu = cf * (1.0 - d * d * p[P_INV_V0SQ])
-            if law == 1.0:  # stribeck_printed
-                mu = mu * a
-        else:
-            mu = cd + (cf - cd) * math.exp(-p[P_XI] * (a - v0))
+        mu = _mu_of_speed(a, p)
         ft = -mu * fn
         ux, uy, uz = sx / a, sy / a, sz / a
         fx = ft * (uy * nz - uz * ny)
