@@ -160,3 +160,35 @@ def test_archard_with_the_elastic_foundation_is_its_wear_map():
     got = archard(ints, 8e-17)
     assert np.max(ref) > 0
     assert np.max(np.abs(got - ref)) <= 1e-9 * np.max(ref)
+
+
+@pytest.mark.parametrize("model", ["uniform", "hertz", "elastic_foundation"])
+@pytest.mark.parametrize("with_slip", [False, True])
+def test_numba_loops_are_the_numpy_integrals(model, with_slip):
+    """The numba loops (over the cells that carry pressure; Hertz's field laid by the loop
+    itself) give the numpy integrals over every cell to round-off, for each contact model, with
+    each cell's own speed and with the contact point's, including samples at rest (omega = 0)
+    and a cell strip without pressure."""
+    pytest.importorskip("numba")
+    from hipdyn.analysis.cup_contact import ElasticFoundation
+
+    rng = np.random.default_rng(11)
+    grid = CupGrid(0.01615, 30, 60)
+    m = 300
+    n = rng.normal(size=(3, m)) * 0.2 + np.array([[0.0], [1.0], [0.0]])
+    n /= np.linalg.norm(n, axis=0)
+    f = rng.uniform(300.0, 3000.0, m)
+    f[::17] = 0.0
+    om = rng.normal(size=(3, m))
+    om[:, ::13] = 0.0
+    slip = rng.uniform(0.001, 0.05, m) if with_slip else None
+    mask = np.ones(30 * 60, dtype=bool)
+    mask[:200] = False
+    cm = {"uniform": Uniform(2e6, mask), "hertz": HertzPatch(2.5e-4),
+          "elastic_foundation": ElasticFoundation.for_couple("ceramic_on_polyethylene", 0.016)}[model]
+    ref = cell_integrals(grid, cm, n, f, om, 1e-4, 0.016, slip=slip, chunk=64, compiled=False)
+    got = cell_integrals(grid, cm, n, f, om, 1e-4, 0.016, slip=slip, chunk=64, compiled=True)
+    for key in wear_laws.INTEGRALS:
+        assert np.max(ref[key]) > 0
+        assert np.max(np.abs(got[key] - ref[key])) <= 1e-12 * np.max(np.abs(ref[key])), key
+    assert np.array_equal(cross_shear(got) > 0, cross_shear(ref) > 0)

@@ -45,6 +45,8 @@ import math
 
 import numpy as np
 
+from ..model import contact
+from .cup_contact import HertzPatch
 
 
 def _check_coefficient(name: str, value) -> float:
@@ -67,7 +69,18 @@ def tangent_basis(grid):
     return e_b, e_p
 
 
-def cell_integrals(grid, contact_model, n, f_n, omega, dt, head_radius: float, slip=None, chunk: int = 256):
+def _load_integral_kernels():
+    from ..engines.spatial_kernels import cell_integrals_add, hertz_cell_integrals_add
+
+    return cell_integrals_add, hertz_cell_integrals_add
+
+
+#: the five integrals of :func:`cell_integrals`, in the rows of the numba loop's output
+INTEGRALS = ("work", "t_bb", "t_bp", "t_pp", "sliding_in_contact")
+
+
+def cell_integrals(grid, contact_model, n, f_n, omega, dt, head_radius: float, slip=None, chunk: int = 256,
+                   compiled: bool | None = None):
     """The integrals over the samples of each cup cell (module notes): ``work`` W [N m-1],
     ``t_bb``, ``t_bp``, ``t_pp`` (the direction tensor T on e_beta, e_phi) [N m-1] and
     ``sliding_in_contact`` S [m], each (n_cells,).
@@ -85,7 +98,18 @@ def cell_integrals(grid, contact_model, n, f_n, omega, dt, head_radius: float, s
         The contact point's sliding speed |v_t| [m s-1] of each sample, used as every cell's
         speed in place of |omega x (R_j u)| (as :func:`hipdyn.analysis.wear.wear_map` does; the
         directions still come from omega x u).  None: each cell's own speed.
+    chunk : int
+        Samples per call of ``contact_model.pressure``.
+    compiled : bool or None
+        The numba loops :func:`hipdyn.engines.spatial_kernels.cell_integrals_add` (over the
+        cells that carry pressure; with :class:`~hipdyn.analysis.cup_contact.HertzPatch`,
+        :func:`~hipdyn.engines.spatial_kernels.hertz_cell_integrals_add`, which lays Hertz's
+        field itself) (True), numpy over every cell (False), or the loops when numba can be
+        imported (None).  Both sum the same terms; they differ by round-off
+        (tests/test_wear_laws.py).
     """
+    from ..engines.base import optional_numba
+
     f_n = np.asarray(f_n, dtype=float)
     omega = np.asarray(omega, dtype=float)
     n = np.asarray(n, dtype=float)
@@ -101,7 +125,25 @@ def cell_integrals(grid, contact_model, n, f_n, omega, dt, head_radius: float, s
     a_b = np.cross(u, e_b, axis=0)
     a_p = np.cross(u, e_p, axis=0)
     size = u.shape[1]
-    out = {k: np.zeros(size) for k in ("work", "t_bb", "t_bp", "t_pp", "sliding_in_contact")}
+    kernels = optional_numba(_load_integral_kernels, compiled)
+    if kernels is not None:
+        add, hertz_add = kernels
+        acc = np.zeros((5, size))
+        use_slip = slip is not None
+        sl = np.ascontiguousarray(slip) if use_slip else np.zeros(1)
+        a_b, a_p, omega = np.ascontiguousarray(a_b), np.ascontiguousarray(a_p), np.ascontiguousarray(omega)
+        if isinstance(contact_model, HertzPatch):
+            hertz_add(np.ascontiguousarray(u), np.ascontiguousarray(n), contact.contact_radius(f_n, contact_model.k_a),
+                      contact.max_contact_pressure(f_n, contact_model.k_a), float(grid.cup_radius), omega, a_b, a_p,
+                      sl, use_slip, float(dt), float(head_radius), acc)
+        else:
+            for i in range(0, f_n.size, chunk):
+                s = slice(i, i + chunk)
+                p = np.ascontiguousarray(contact_model.pressure(grid, n[:, s], f_n[s]), dtype=float)
+                add(p, np.ascontiguousarray(omega[:, s]), a_b, a_p, sl[s] if use_slip else sl, use_slip, float(dt),
+                    float(head_radius), acc)
+        return dict(zip(INTEGRALS, acc))
+    out = {k: np.zeros(size) for k in INTEGRALS}
     for i in range(0, f_n.size, chunk):
         s = slice(i, i + chunk)
         p = contact_model.pressure(grid, n[:, s], f_n[s])

@@ -97,8 +97,8 @@ def _cmd_path(args):
 def _cmd_jit(args):
     """Compile (or load from numba's cache) the kernels of both engines with a 1 ms run of
     one case per engine (the compiled ones in both arithmetics, ``solver.arithmetic``), the
-    wear map's loop and the elastic-foundation contact's, so that no pipeline job pays the
-    compilation (``make venv`` runs it)."""
+    wear map's loop, the elastic-foundation contact's and the wear laws' cell integrals, so
+    that no pipeline job pays the compilation (``make venv`` runs it)."""
     import dataclasses
 
     import numba
@@ -130,11 +130,19 @@ def _cmd_jit(args):
     from ..analysis.cup_contact import ElasticFoundation
     from ..model.materials import COUPLES
 
+    from ..analysis.cup_contact import HertzPatch
+    from ..analysis.wear_laws import cell_integrals
+
     couple = "ceramic_on_polyethylene"
-    ElasticFoundation.for_couple(couple, 0.016).pressure(
-        CupGrid(0.016 + COUPLES[couple].clearance, 6, 12), np.array([[0.0], [1.0], [0.0]]), np.array([100.0]))
+    cup = CupGrid(0.016 + COUPLES[couple].clearance, 6, 12)
+    pole, load, spin = np.array([[0.0], [1.0], [0.0]]), np.array([100.0]), np.array([[0.0], [0.0], [1.0]])
+    ef = ElasticFoundation.for_couple(couple, 0.016)
+    ef.pressure(cup, pole, load)
+    for model in (ef, HertzPatch(2.5e-4)):
+        for slip in (None, np.ones(1)):
+            cell_integrals(cup, model, pole, load, spin, 1e-4, 0.016, slip=slip)
     print(f"{'spatial':9s} kernels ready in {time.perf_counter() - t:5.2f} s "
-          "(both spatial engines, the wear map and the elastic-foundation contact)")
+          "(both spatial engines, the wear map, the elastic-foundation contact and the wear laws' cell integrals)")
     from ..engines.kernels import arithmetic_mode, blas_core, rhs_contact_into
 
     print(f"numba {numba.__version__}, cache {rhs_contact_into.stats.cache_path}, BLAS {blas_core()}, "
