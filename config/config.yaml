@@ -181,6 +181,24 @@ simulators:
       abduction_adduction: {mean_deg: 1.5, amplitude_deg: 5.5}
       internal_external: {mean_deg: -4.0, amplitude_deg: 6.0}
     load: {axis: superior_inferior, shape: sinusoidal, peak_N: 2000.0, minimum_N: 300.0, peak_time_s: 0.3}
+  head_size_series_open_paths:
+    # the head-size series under the ISO rotations with abduction-adduction and internal-external
+    # rotation a quarter cycle behind flexion-extension (our choice, not a published motion): the
+    # sliding paths open into loops, so the cross-shear law is tested where cross-shear is not
+    # near zero; all else as head_size_series
+    source: "Hip-simulator ranking of polyethylene wear: comparisons between ceramic heads of different sizes (abstract)"
+    lubricant: bovine serum
+    base: fig08a
+    couple: ceramic_on_polyethylene
+    head_diameters_mm: [22.0, 26.0, 28.0]
+    radial_clearance_um: 150.0          # our choice
+    cycles: 2                           # our choice
+    frequency_Hz: 1.0                   # our choice
+    motion:                             # our choice: the ISO amplitudes, phases 90 deg
+      flexion_extension: {mean_deg: 3.5, amplitude_deg: 21.5}
+      abduction_adduction: {mean_deg: 1.5, amplitude_deg: 5.5, phase_deg: 90.0}
+      internal_external: {mean_deg: -4.0, amplitude_deg: 6.0, phase_deg: 90.0}
+    load: {axis: superior_inferior, shape: sinusoidal, peak_N: 2000.0, minimum_N: 300.0, peak_time_s: 0.3}
 
 cases:
   # Figs. 8-9 (R_b = 20 mm, four initial conditions); fig08a is also Table 2's R_b 20 / c 50 row

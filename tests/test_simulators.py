@@ -272,7 +272,8 @@ def test_wear_compare_table_gathers_the_runs_of_every_simulator(tmp_path, cfg, c
     text = (runs / "table.csv").read_text()
     assert '"V(28)/V(22), Archard volume law (any k)",1.3,' in text
     assert {r.split(",")[0] for r in text.splitlines()[1:]} == {"saikko_1994", "head_size_series",
-                                                               "head_size_series_iso_motion"}
+                                                               "head_size_series_iso_motion",
+                                                               "head_size_series_open_paths"}
     assert capsys.readouterr().out.strip().endswith(f"-> {runs / 'table.csv'}")
 
 
@@ -283,8 +284,8 @@ def test_wear_compare_table_names_a_missing_runs_file(tmp_path, cfg, capsys):
     (runs / "head_size_series" / "runs.csv").unlink()
     assert main(["wear-compare-table", "--config", str(CONFIG), "--runs", str(runs)]) == 1
     err = capsys.readouterr().err.strip().splitlines()
-    assert err == [f"hipdyn: error: {str(runs / 'head_size_series' / 'runs.csv')!r}: no such runs file (1 of 3 "
-                   "missing; run hipdyn wear-compare SIMULATOR)"]
+    assert err == [f"hipdyn: error: {str(runs / 'head_size_series' / 'runs.csv')!r}: no such runs file (1 of "
+                   f"{len(cfg.simulators)} missing; run hipdyn wear-compare SIMULATOR)"]
     assert not (runs / "table.csv").exists()
 
 
@@ -323,7 +324,7 @@ def test_wear_compare_refuses_an_unknown_simulator_in_one_line(tmp_path, capsys)
     assert main(["wear-compare", "stanmore", "--config", str(CONFIG), "--out", str(out)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert err == ["hipdyn: config error: simulator: 'stanmore' is not in simulators (known: saikko_1994, "
-                   "head_size_series, head_size_series_iso_motion)"]
+                   "head_size_series, head_size_series_iso_motion, head_size_series_open_paths)"]
     assert not out.exists()
 
 

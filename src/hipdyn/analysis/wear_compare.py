@@ -48,6 +48,9 @@ DIFFERS = {
     "head_size_series_iso_motion": (
         "as head_size_series, with the ISO 14242-1 rotations as assumed in docs/spatial.md, section 1, "
         "in place of the motion the abstract does not state"),
+    "head_size_series_open_paths": (
+        "as head_size_series_iso_motion, with abduction-adduction and internal-external rotation a quarter cycle "
+        "behind flexion-extension (our choice, not a published motion) so that the sliding paths open into loops"),
 }
 
 RUN_FIELDS = ("simulator", "head_diameter_mm", "contact_model", "cycles", "settling", "load_sliding_Nm",
