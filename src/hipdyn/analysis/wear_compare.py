@@ -40,7 +40,8 @@ DIFFERS = {
     "saikko_1994": (
         "flexion-extension amplitude, load waveform and frequency are our choice (not in the abstracts); "
         "distilled water is not modelled (constant Stribeck friction of the base case); his k comes from his own "
-        "load and sliding distance; Hertz on a conforming liner; no creep, no geometry update"),
+        "load and sliding distance; the cup's surface is not updated over his five million cycles here (the "
+        "worn_cup stage shows what the update changes)"),
     "head_size_series": (
         "the motion is not in the abstract (flexion-extension alone here); minimum load, phase and frequency our "
         "choice; bovine serum not modelled; zirconia heads stand for 'ceramic'; clearance our choice; "
@@ -51,6 +52,14 @@ DIFFERS = {
     "head_size_series_open_paths": (
         "as head_size_series_iso_motion, with abduction-adduction and internal-external rotation a quarter cycle "
         "behind flexion-extension (our choice, not a published motion) so that the sliding paths open into loops"),
+}
+
+#: what differs between each contact model's field and the test's liner, whatever the test
+CONTACT_DIFFERS = {
+    "hertz": "Hertz's half-space field on a conforming liner (its contact radius near the cup's: outside its assumptions)",
+    "elastic_foundation": (
+        "the liner as independent springs of the couple's thickness (the test's is not stated), linear, without "
+        "creep, on a rigid shell under a rigid head"),
 }
 
 RUN_FIELDS = ("simulator", "head_diameter_mm", "contact_model", "cycles", "settling", "load_sliding_Nm",
@@ -140,7 +149,7 @@ def comparison_table(runs: list[dict]) -> list[dict]:
     for r in runs:
         by.setdefault((r["simulator"], r["contact_model"]), {})[r["head_diameter_mm"]] = r
     for (simname, cm), heads in by.items():
-        differs = DIFFERS.get(simname, "")
+        differs = "; ".join(t for t in (DIFFERS.get(simname, ""), CONTACT_DIFFERS.get(cm, "")) if t)
         if simname == "saikko_1994" and 32.0 in heads:
             r = heads[32.0]
             k = SAIKKO_1994["wear_factor_mm3_per_Nm"]
