@@ -20,9 +20,12 @@ PACKAGE_DIR = Path(__file__).resolve().parent
 DATA_SUFFIXES = (".yaml",)
 
 
+@functools.cache
 def module_file(name: str) -> Path | None:
     """The source file of hipdyn module ``name`` (dotted, ``hipdyn.model.params``), or None
-    when ``name`` is not a module of the package (a class or constant imported by name)."""
+    when ``name`` is not a module of the package (a class or constant imported by name).
+    Looked up once per process (the workflow's code lists ask for the same names thousands of
+    times at start-up)."""
     parts = name.split(".")
     if parts[0] != "hipdyn":
         return None
@@ -108,8 +111,10 @@ def code_of(*entry_modules: str) -> list[Path]:
     todo = list(entry_modules)
     while todo:
         name = todo.pop()
+        if name in seen:
+            continue
         path = module_file(name)
-        if name in seen or path is None:
+        if path is None:
             continue
         seen[name] = path
         todo += [".".join(name.split(".")[:k]) for k in range(1, name.count(".") + 1)]
