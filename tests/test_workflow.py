@@ -354,7 +354,8 @@ def test_the_workflow_runs_as_a_module_of_another_workflow(tmp_path):
     ("spatial_fig08a", {"wear_run": ["results/wear/fig08a.nc"], "spatial_figure": ["results/figures/spatial_fig08a.png"]}),
     # a hipdyn wear-compare job per simulator of the `simulators` section, then the table
     ("wear_compare", {"wear_compare_run": [f"results/wear_compare/{s}/runs.csv" for s in
-                                           ("head_size_series", "head_size_series_iso_motion", "saikko_1994")],
+                                           ("head_size_series", "head_size_series_iso_motion",
+                                            "head_size_series_open_paths", "saikko_1994")],
                       "wear_compare_table": ["results/wear_compare/table.csv"]}),
 ])
 def test_spatial_and_wear_targets_plan_the_wear_runs_and_no_planar_case(tmp_path, target, rules):
