@@ -350,4 +350,5 @@ def test_wear_couples_of_the_schema_are_the_models():
     enum = SCHEMA["properties"]["wear"]["additionalProperties"]["properties"]["couple"]["enum"]
     assert sorted(enum) == sorted(COUPLES)
     data = {"couple": "metal_on_polyethylene", "head_diameter_mm": 32.0, "cycles": 3, "wear_factor_mm3_per_Nm": 1e-7}
-    assert Config({**yaml.safe_load(CONFIG.read_text()), "wear": {"fig08a": data}}).wear_runs["fig08a"] == data
+    # the worn cups name the run of a couple with both a liner and a wear factor: left out here
+    assert Config({**yaml.safe_load(CONFIG.read_text()), "wear": {"fig08a": data}, "worn_cup": {}}).wear_runs["fig08a"] == data

@@ -191,6 +191,7 @@ def test_the_simulators_do_not_change_the_cases(data):
     with_sims = Config(copy.deepcopy(data))
     without = copy.deepcopy(data)
     without.pop("simulators")
+    without.pop("worn_cup")  # its entries name simulators
     without = Config(without)
     for name in with_sims.case_names:
         assert with_sims.case_yaml(name) == without.case_yaml(name)
@@ -303,6 +304,7 @@ def test_wear_compare_runs_a_simulator_and_writes_its_runs(tmp_path, data, capsy
 
     d = _with(data, "head_size_series", small)
     d["simulators"] = {"head_size_series": d["simulators"]["head_size_series"]}
+    d.pop("worn_cup")  # its entries name other simulators
     config = tmp_path / "config.yaml"
     config.write_text(yaml.safe_dump(d, sort_keys=False))
     out = tmp_path / "runs" / "head_size_series" / "runs.csv"

@@ -529,6 +529,12 @@ properties:
         wear_factor_mm3_per_Nm:
           $ref: "#/$defs/positive"
           description: "the test's own Archard wear factor k [mm3 N-1 m-1], when the source gives one"
+        liner_thickness_mm:
+          $ref: "#/$defs/positive"
+          description: >-
+            the polyethylene liner's thickness h [mm] of the elastic-foundation contact (hipdyn.analysis.cup_contact);
+            default the couple's (hipdyn.model.materials.COUPLES: 5 mm, Plank et al. 2007). Cross-checks: the couple
+            has a polyethylene liner; h is below the cup radius of every head
         motion:
           description: >-
             the head's rotations, each mean + amplitude cos(2 pi f t - phase) [deg]; an axis left out is not moved
@@ -564,6 +570,71 @@ properties:
             minimum_N: {type: number, minimum: 0, maximum: 20000, description: "the sinusoid's minimum [N], below peak_N"}
             peak_time_s: {type: number, minimum: 0, description: "when the sinusoid peaks [s], within the cycle"}
             gait_csv: {type: string, minLength: 1, description: "path relative to the configuration file's folder"}
+
+  worn_cup:
+    description: >
+      Cups that wear (hipdyn worn-cup NAME -> results/worn_cup/NAME.nc and results/figures/worn_cup_NAME.png;
+      workflow target `worn_cup`, and part of `all`: the report shows every entry; docs/spatial.md, section 14): the
+      steady cycle of a wear run or of a hip simulator, its elastic-foundation wear map laid into the cup's surface
+      every update_every_million_cycles, the contact solved again on the worn surface at each update, beside the
+      linear extrapolation without the update. Each entry gives exactly one of wear_run and simulator.
+      Cross-checks: wear_run is a run of `wear`, simulator one of `simulators` (head_diameter_mm one of its heads,
+      required when it has more than one); the couple has a polyethylene liner and a wear factor (only
+      ceramic_on_polyethylene has both); update_every_million_cycles is not above million_cycles, and they make at
+      most 1000 updates; liner_thickness_mm is below the cup radius
+    type: object
+    propertyNames: {$ref: "#/$defs/name"}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [million_cycles, update_every_million_cycles]
+      oneOf:
+        - {required: [wear_run], description: "wear_run: a run of the wear section (its couple, head, cycles, base case)"}
+        - {required: [simulator], description: "simulator: a simulator of the simulators section (its inputs)"}
+      properties:
+        wear_run:
+          type: string
+          minLength: 1
+          description: >-
+            the wear run (a key of `wear`) whose steady cycle wears the cup: its case, couple, head, cycles, engine,
+            gait CSV and cup angles, as hipdyn wear runs it
+        simulator:
+          type: string
+          minLength: 1
+          description: >-
+            the hip simulator (a key of `simulators`) whose steady cycle wears the cup: its base case, couple,
+            clearance, cycles, rotations and load, as hipdyn wear-compare runs it
+        head_diameter_mm:
+          type: number
+          minimum: 10
+          maximum: 60
+          description: >-
+            the simulator's head 2 R_j [mm], one of its head_diameters_mm; required when it has more than one (a wear
+            run has its own head)
+        million_cycles:
+          $ref: "#/$defs/positive"
+          description: "the walking cycles to wear [10^6 cycles]"
+        update_every_million_cycles:
+          $ref: "#/$defs/positive"
+          description: >-
+            the cycles between two updates of the cup's surface [10^6 cycles]; the last interval is shorter when
+            million_cycles is not a multiple. Cross-check: not above million_cycles
+        liner_thickness_mm:
+          $ref: "#/$defs/positive"
+          description: >-
+            the polyethylene liner's thickness h [mm] (the foundation's springs; a recession reaching it stops the
+            job: worn through); default the simulator's liner_thickness_mm, else the couple's
+            (hipdyn.model.materials.COUPLES: 5 mm, Plank et al. 2007). Cross-check: below the cup radius
+        polar_cells:
+          type: integer
+          minimum: 1
+          maximum: 180
+          description: "cells of the cup grid over the polar angle 0-90 deg; default 90 (1 deg)"
+        azimuth_cells:
+          type: integer
+          minimum: 1
+          maximum: 360
+          description: "cells of the cup grid over the azimuth 0-360 deg; default 180 (2 deg)"
 
   archive:
     description: metadata of the dataset archive (results/archive/hipdyn-datasets-<version>.zip)

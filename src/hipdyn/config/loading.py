@@ -27,6 +27,7 @@ from .schema import YAML_LOADER, ConfigError, check, deep_merge
 from .studies import study_config_data, study_point_error, studies_of
 from .simulators import simulators_of
 from .wear_study import wear_study_of
+from .worn_cup import worn_cups_of
 
 #: YAML emitter of the case fingerprints: libyaml's when available, same text as yaml.SafeDumper
 _YAML_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
@@ -60,6 +61,7 @@ class Config:
         self._check_studies()
         self.wear_study = wear_study_of(data, self._cases)  # None without a wear_study section
         self.simulators = simulators_of(data, self._cases, self.root)  # {} without a simulators section
+        self.worn_cups = worn_cups_of(data, self.wear_runs, self.simulators)  # {} without a worn_cup section
 
     # -- public --------------------------------------------------------------------------
     @classmethod
@@ -116,8 +118,7 @@ class Config:
 
     @property
     def wear_runs(self) -> dict:
-        """case -> its wear run (``wear`` section): couple, head_diameter_mm, cycles and an
-        optional wear_factor_mm3_per_Nm."""
+        """case -> its wear run (``wear`` section): couple, head_diameter_mm, cycles and optional keys."""
         return self.data.get("wear", {}) or {}
 
     def simulator(self, name: str):
@@ -125,6 +126,12 @@ class Config:
         if name not in self.simulators:
             raise ConfigError(f"simulator: {name!r} is not in simulators (known: {', '.join(self.simulators) or 'none'})")
         return self.simulators[name]
+
+    def worn_cup(self, name: str):
+        """The :class:`hipdyn.config.worn_cup.WornCup` called ``name`` (section ``worn_cup``)."""
+        if name in self.worn_cups:
+            return self.worn_cups[name]
+        raise ConfigError(f"worn_cup: {name!r} is not in worn_cup (known: {', '.join(self.worn_cups) or 'none'})")
 
     @property
     def analysis(self) -> dict:

@@ -33,15 +33,15 @@ SCHEMA: dict = yaml.load(SCHEMA_PATH.read_text(), Loader=YAML_LOADER)
 #: the keywords :func:`check` understands; a schema using another one is refused at import
 KEYWORDS = {
     "$schema", "$defs", "$ref", "title", "description", "type", "enum", "properties", "required",
-    "additionalProperties", "propertyNames", "minProperties", "items", "minItems", "allOf", "pattern",
+    "additionalProperties", "propertyNames", "minProperties", "items", "minItems", "allOf", "oneOf", "pattern",
     "minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum", "minLength",
 }
 
 
 #: the sections that name cases of the configuration (Table 2's rows, the figures' panels, the
-#: studies' and wear runs' bases, the simulators' base cases): configuration data given other
-#: cases leaves them out
-SECTIONS_NAMING_CASES = ("figures", "table2", "studies", "wear", "wear_study", "simulators")
+#: studies' and wear runs' bases, the simulators' base cases, and the worn cups, which name wear
+#: runs and simulators): configuration data given other cases leaves them out
+SECTIONS_NAMING_CASES = ("figures", "table2", "studies", "wear", "wear_study", "simulators", "worn_cup")
 
 
 class ConfigError(ValueError):
@@ -193,6 +193,35 @@ def check(value, node: dict | None = None, path: str = "") -> None:
                 check(item, node["items"], _join(path, i))
     if isinstance(value, dict):
         _check_mapping(value, node, path)
+    if "oneOf" in node:
+        _check_one_of(value, node["oneOf"], path)
+
+
+def _passes(value, node: dict, path: str) -> bool:
+    try:
+        check(value, node, path)
+    except ConfigError:
+        return False
+    return True
+
+
+def _check_one_of(value, alternatives: list, path: str) -> None:
+    """``value`` matches exactly one of ``alternatives`` (``oneOf``); else one line naming
+    ``path``: for alternatives that each require one key (give exactly one of these keys),
+    the keys given and their values, otherwise the alternatives' descriptions."""
+    where = path or "config"
+    matched = sum(_passes(value, alt, path) for alt in alternatives)
+    if matched == 1:
+        return
+    nodes = [resolve(alt) for alt in alternatives]
+    keys = [n.get("required", []) for n in nodes]
+    if isinstance(value, dict) and all(len(k) == 1 and set(n) <= {"required", "description"} for k, n in zip(keys, nodes)):
+        names = [k[0] for k in keys]
+        given = [f"{k} {quote(value[k])}" for k in names if k in value]
+        gives = " and ".join(given) if given else f"none of them (value {quote(value)})"
+        raise ConfigError(f"{where}: give exactly one of {' or '.join(names)}; it gives {gives}")
+    alts = "; ".join(n.get("description", "an alternative without a description") for n in nodes)
+    raise ConfigError(f"{where}: {quote(value)} must match exactly one of: {alts} (it matches {matched})")
 
 
 def matches(pattern: str, text: str) -> bool:

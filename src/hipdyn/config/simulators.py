@@ -44,7 +44,9 @@ class Simulator:
 
     ``rotations``: per axis of :data:`ROTATIONS` (mean, amplitude, phase) [rad];
     ``load_times`` [s], ``load_forces`` [N]: the control points of the periodic PCHIP (None
-    with a gait CSV); ``gait``: a :class:`hipdyn.model.gait.Gait` or None.
+    with a gait CSV); ``gait``: a :class:`hipdyn.model.gait.Gait` or None;
+    ``liner_thickness``: the polyethylene liner's thickness h [m] of the elastic-foundation
+    contact, or None for the couple's (:data:`hipdyn.model.materials.COUPLES`).
     """
 
     name: str
@@ -62,6 +64,7 @@ class Simulator:
     load_times: tuple | None
     load_forces: tuple | None
     gait: object = None
+    liner_thickness: float | None = None  # m
 
     @property
     def moved_axes(self) -> tuple:
@@ -181,9 +184,32 @@ def simulators_of(data: dict, cases: dict, root=None) -> dict:
             except CycleError as exc:
                 raise ConfigError(f"{lw}: {str(exc).replace('iso14242.', '')}") from None
         c = spec.get("radial_clearance_um")
+        liner = _liner_thickness(spec, where, None if c is None else float(c) * 1e-6)
         out[name] = Simulator(
             name=name, source=spec["source"], lubricant=spec["lubricant"], base=spec["base"], couple=spec["couple"],
             head_diameters=tuple(float(d) * 1e-3 for d in heads), clearance=None if c is None else float(c) * 1e-6,
             cycles=int(spec["cycles"]), period=period, wear_factor_mm3_per_Nm=spec.get("wear_factor_mm3_per_Nm"),
-            rotations=tuple(rot), load_direction=AXES[load["axis"]], load_times=times, load_forces=forces, gait=gait)
+            rotations=tuple(rot), load_direction=AXES[load["axis"]], load_times=times, load_forces=forces, gait=gait,
+            liner_thickness=liner)
     return out
+
+
+def _liner_thickness(spec: dict, where: str, clearance: float | None) -> float | None:
+    """The entry's ``liner_thickness_mm`` as h [m] (None when not given), refused with one line
+    for a couple without a polyethylene liner or an h not below the cup radius R_b = R_j + c of
+    its smallest head."""
+    from ..model.materials import COUPLES
+
+    h_mm = spec.get("liner_thickness_mm")
+    if h_mm is None:
+        return None
+    cp = COUPLES[spec["couple"]]
+    if cp.liner_thickness is None:
+        raise ConfigError(f"{where}.liner_thickness_mm: {h_mm!r}: couple {spec['couple']!r} has no polyethylene liner "
+                          "(only metal_on_polyethylene and ceramic_on_polyethylene have one)")
+    c = cp.clearance if clearance is None else clearance
+    r_b = 0.5 * min(spec["head_diameters_mm"]) * 1e-3 + c
+    if not h_mm * 1e-3 < r_b:
+        raise ConfigError(f"{where}.liner_thickness_mm: {h_mm!r} must be below the cup radius {r_b * 1e3:g} mm "
+                          "of its smallest head")
+    return float(h_mm) * 1e-3
