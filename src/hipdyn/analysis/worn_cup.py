@@ -35,6 +35,11 @@ import numpy as np
 from .wear import CupGrid
 
 
+class WornThroughError(ValueError):
+    """The recession of the cup's surface reached the liner's thickness (the liner is worn
+    through); the message names the depth, the thickness and the cycle count."""
+
+
 def mesh_volume(grid: CupGrid, depth):
     """Volume between the unworn cup and the worn surface R_b + D [m3]:
     sum_c ((R_b + D_c)^3 - R_b^3) / 3 dOmega_c, dOmega_c = A_c / R_b^2 (module notes).
@@ -142,8 +147,8 @@ def wear_cup(grid: CupGrid, contact_model, n, f_n, slip, dt, wear_factor, cycles
         Cycles to wear, > 0, and cycles between updates, > 0 (the last interval is shorter
         when ``cycles`` is not a multiple).
     liner_thickness : float or None
-        h [m]: a recession reaching it is refused (the liner worn through); default the
-        model's ``thickness``.
+        h [m]: a recession reaching it raises :class:`WornThroughError` (the liner worn
+        through); default the model's ``thickness``.
     progress : callable or None
         Called with (cycles done, cycles) after each update.
 
@@ -195,8 +200,8 @@ def wear_cup(grid: CupGrid, contact_model, n, f_n, slip, dt, wear_factor, cycles
         vols.append(vols[-1] + step * dv)
         deepest.append(float(depth.max()))
         if h_max is not None and deepest[-1] >= h_max:
-            raise ValueError(f"wear_cup: the recession {deepest[-1]!r} m reaches the liner thickness {h_max!r} m "
-                             f"after {done:g} cycles (worn through)")
+            raise WornThroughError(f"wear_cup: the recession {deepest[-1]!r} m reaches the liner thickness {h_max!r} m "
+                                   f"after {done:g} cycles (worn through)")
         if progress is not None:
             progress(done, cycles)
     counts = np.asarray(counts)

@@ -31,7 +31,7 @@ from .files import _cmd_archive, _cmd_html, _cmd_init, _cmd_jit, _cmd_path, _cmd
 from .parser import DEFAULT_CONFIG, USER_COMMANDS, build_parser, finite_float, significant_digits  # noqa: F401
 from .signals import Terminated, _held_runtime_warnings, _Interrupts, _redelivered_signals, _terminating_signals
 from .spatial import (_cmd_spatial_case, _cmd_wear, _cmd_wear_compare, _cmd_wear_compare_table,  # noqa: F401
-                      _cmd_wear_study, _cmd_wear_study_chunk)
+                      _cmd_wear_study, _cmd_wear_study_chunk, _cmd_worn_cup)
 
 
 def main(argv=None):

@@ -228,6 +228,20 @@ def build_parser():
                     help="folder of the runs files, SIMULATOR/runs.csv (default %(default)s)")
     pk.add_argument("--out", help="the table to write (default RUNS/table.csv)")
     pk.set_defaults(handler="_cmd_wear_compare_table")
+    pc2 = sub.add_parser("worn-cup", help="wear the cup of one entry of the configuration (config worn_cup): the "
+                                          "surface updated with the wear map, against the linear extrapolation",
+                         description="Run the steady cycle of the entry's wear run or hip simulator in the spatial "
+                                     "model, then wear the cup for million_cycles with its surface updated every "
+                                     "update_every_million_cycles by the elastic-foundation wear map, and write the "
+                                     "volume and deepest point at each update beside their linear extrapolation, the "
+                                     "final recession map and the cycle counts until which the extrapolation holds "
+                                     "within 5 %% (docs/spatial.md, section 14).")
+    pc2.add_argument("name", help="the entry, a key of the configuration's worn_cup section")
+    pc2.add_argument("--config", default=DEFAULT_CONFIG, help=CONFIG_HELP)
+    pc2.add_argument("--out", help="the dataset to write (default results/worn_cup/NAME.nc)")
+    pc2.add_argument("--engine", choices=("compiled", "solve_ivp"), default=None,
+                     help="spatial engine (default: the wear run's, else compiled when numba is installed)")
+    pc2.set_defaults(handler="_cmd_worn_cup")
     pj = sub.add_parser("jit", help="compile the numba kernels of both engines into numba's cache (once per install)")
     pj.add_argument("--config", default=DEFAULT_CONFIG, help=CONFIG_HELP)
     pj.add_argument("--case", help="case of the 1 ms warm-up runs (default: the first case)")

@@ -1,9 +1,9 @@
 """The commands of the spatial model: ``wear``, ``spatial-case``, ``wear-study-chunk`` and
 ``wear-study``, calls of :mod:`hipdyn.runs.spatial` and :mod:`hipdyn.runs.gather`;
-``wear-compare`` and ``wear-compare-table``, calls of :mod:`hipdyn.runs.wear_compare`.  Their
-figures are drawn by the notebooks ``notebooks/wear.ipynb``, ``spatial.ipynb`` and
-``wear_study.ipynb`` (the workflow's figure rules); the comparison table is shown by the
-report."""
+``wear-compare`` and ``wear-compare-table``, calls of :mod:`hipdyn.runs.wear_compare`;
+``worn-cup``, a call of :mod:`hipdyn.runs.worn_cup`.  Their figures are drawn by the notebooks
+``notebooks/wear.ipynb``, ``spatial.ipynb``, ``wear_study.ipynb`` and ``worn_cup.ipynb`` (the
+workflow's figure rules); the comparison table is shown by the report."""
 
 from __future__ import annotations
 
@@ -223,4 +223,48 @@ def _cmd_wear_compare_table(args):
     with writing(out):
         write_csv(table, TABLE_FIELDS, out)
     print(f"wear comparisons: {len(cfg.simulators)} simulators, {len(table)} rows -> {out}")
+    return 0
+
+
+#: where ``hipdyn worn-cup NAME`` writes its dataset (NAME.nc) without --out
+WORN_CUP_RESULTS = Path("results") / "worn_cup"
+
+
+def _cmd_worn_cup(args):
+    """Wear the cup of one entry of the configuration's ``worn_cup`` section
+    (:func:`hipdyn.runs.worn_cup.run_worn_cup`); write its dataset (results/worn_cup/<name>.nc)."""
+    import time
+
+    from ..analysis.worn_cup import WornThroughError
+    from ..config.worn_cup import LINEAR_TOLERANCE
+    from ..engines.base import SimulationError
+    from ..io.netcdf import write_netcdf
+    from ..runs.worn_cup import run_worn_cup
+
+    cfg = load_config(args.config)
+    wc = cfg.worn_cup(args.name)  # ConfigError naming an unknown entry, before the output is checked
+    out = check_output(Path(args.out) if args.out else WORN_CUP_RESULTS / f"{args.name}.nc")
+    t0 = time.perf_counter()
+
+    def log(done, total):
+        print(f"{args.name}: {done / 1e6:g} of {total / 1e6:g} million cycles worn, {time.perf_counter() - t0:.1f} s",
+              flush=True)
+
+    try:
+        ds, h = run_worn_cup(cfg, args.name, args.engine, log=log)
+    except (SimulationError, WornThroughError) as exc:
+        print(f"hipdyn: worn-cup {args.name}: {exc}", file=sys.stderr)
+        return 1
+    with writing(out):
+        write_netcdf(ds, out)
+
+    def until(key):
+        v = float(ds.attrs[key])
+        return f"{v / 1e6:.3g} million cycles" if v == v else f"beyond {wc.million_cycles:g} million cycles"
+
+    print(f"{args.name} ({wc.source_label}): {h.volume[-1] * 1e9:.4g} mm3 after {wc.million_cycles:g} million cycles "
+          f"({h.volume_linear[-1] * 1e9:.4g} linear), deepest {h.max_depth[-1] * 1e6:.3g} um "
+          f"({h.max_depth_linear[-1] * 1e6:.3g} linear); linear within {LINEAR_TOLERANCE:.0%} until "
+          f"{until('linear_holds_until_volume')} (volume), {until('linear_holds_until_max_depth')} (deepest point); "
+          f"wall {time.perf_counter() - t0:.1f} s -> {out}")
     return 0

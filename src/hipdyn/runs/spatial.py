@@ -17,7 +17,7 @@ import xarray as xr
 
 from ..analysis.wear import run_wear as run_archard, wear_case
 from ..analysis.wear_study import run_point
-from ..config import Config
+from ..config import Config, ConfigError
 from ..engines.base import SimulationError, Trajectory, blas_core
 from ..engines.driver import arithmetic_used
 from ..engines.spatial import default_engine, simulate_spatial_with
@@ -114,24 +114,62 @@ def run_wear(cfg: Config, name: str, run: WearRun) -> tuple[xr.Dataset, xr.Datas
     ------
     ConfigError, hipdyn.engines.SimulationError
     """
-    base = cfg.case(name)
-    case, frac = wear_case(
-        base, run.couple, run.head_diameter_mm * 1e-3,
-        None if run.radial_clearance_um is None else run.radial_clearance_um * 1e-6,
-        contact_max_step=run.contact_max_step_s, output_step=run.output_step_s, gait=run.gait,
-        cup_inclination=math.radians(run.cup_inclination_deg), cup_anteversion=math.radians(run.cup_anteversion_deg))
+    case, frac = wear_run_case(cfg, name, run)
     engine = run.engine or default_engine()
     k = run.wear_factor
     r = run_archard(case, run.cycles, k, engine=engine)
     traj = r["trajectory"]
-    motion = f"gait CSV {run.gait_label}" if run.gait is not None else ISO_MOTION_TEXT
-    attrs = run_attributes(name, case, traj, engine, run.output_step_s, motion,
+    attrs = run_attributes(name, case, traj, engine, run.output_step_s, wear_run_motion(run),
                            couple=run.couple, wear_factor_mm3_per_Nm=k, head_diameter_mm=run.head_diameter_mm,
                            max_penetration_fraction=frac, contact_max_step_s=run.contact_max_step_s,
                            cup_inclination_deg=run.cup_inclination_deg, cup_anteversion_deg=run.cup_anteversion_deg)
     ds = spatial_dataset(traj, r["derived"], attrs, f"case {name}, {run.couple}, {run.head_diameter_mm:g} mm head",
                          f"wear {name}")
     return ds, wear_dataset(r, attrs, f"wear {name}"), r
+
+
+def wear_run_case(cfg: Config, name: str, run: WearRun) -> tuple[SpatialCase, float]:
+    """The spatial case of a wear run of case ``name`` with the settings ``run``
+    (:func:`hipdyn.analysis.wear.wear_case`): (the case, its penetration bound as a fraction
+    of the clearance)."""
+    return wear_case(
+        cfg.case(name), run.couple, run.head_diameter_mm * 1e-3,
+        None if run.radial_clearance_um is None else run.radial_clearance_um * 1e-6,
+        contact_max_step=run.contact_max_step_s, output_step=run.output_step_s, gait=run.gait,
+        cup_inclination=math.radians(run.cup_inclination_deg), cup_anteversion=math.radians(run.cup_anteversion_deg))
+
+
+def wear_run_motion(run: WearRun) -> str:
+    """The ``motion`` attribute of a wear run: its gait CSV, or the ISO 14242-1 motion."""
+    return f"gait CSV {run.gait_label}" if run.gait is not None else ISO_MOTION_TEXT
+
+
+def configured_wear_run(cfg: Config, name: str) -> WearRun:
+    """The settings of the configuration's wear run ``name`` (section ``wear``) as the
+    workflow's rule passes them to ``hipdyn wear``: its couple, wear factor, head, cycles,
+    engine, cup angles and gait CSV (read from the configuration's folder), the default steps.
+
+    Raises
+    ------
+    ConfigError
+        For a run the configuration does not have, or a gait CSV that cannot be read.
+    """
+    spec = cfg.wear_runs.get(name)
+    if spec is None:
+        raise ConfigError(f"wear: {name!r} is not a wear run (known: {', '.join(cfg.wear_runs) or 'none'})")
+    gait, path = None, cfg.gait_path(name)
+    if path is not None:
+        from ..config.gait import GaitError, read_gait_csv
+
+        try:
+            gait = read_gait_csv(path, cfg.case(name).cycle.period)
+        except GaitError as exc:
+            raise ConfigError(f"wear.{name}.gait_csv: {exc}") from None
+    return WearRun(couple=spec["couple"], wear_factor_mm3_per_Nm=spec.get("wear_factor_mm3_per_Nm"),
+                   head_diameter_mm=float(spec["head_diameter_mm"]), cycles=int(spec["cycles"]),
+                   cup_inclination_deg=float(spec.get("cup_inclination_deg", 0.0)),
+                   cup_anteversion_deg=float(spec.get("cup_anteversion_deg", 0.0)), engine=spec.get("engine"),
+                   gait=gait, gait_label="" if path is None else str(path))
 
 
 class WearPointError(RuntimeError):
