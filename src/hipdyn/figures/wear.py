@@ -32,6 +32,10 @@ DATASET_INPUTS = {
     "wear_study": (("head_diameter", "couple", "clearance", "radial_clearance", "load_sliding_per_cycle",
                     "wear_volume_per_million_cycles", "wear_factor", "wear_factor_origin", "peak_p_max",
                     "peak_abs_moment"), ("wear_study_sha256",), "hipdyn wear-study"),
+    # the worn cup's figure (hipdyn.figures.worn_cup)
+    "worn_cup": (("cycles", "volume", "volume_linear", "max_depth", "max_depth_linear", "depth", "polar", "azimuth"),
+                 ("worn_cup", "worn_cup_sha256", "worn_cup_source_label", "couple", "liner_thickness_mm",
+                  "linear_tolerance", "linear_holds_until_volume", "linear_holds_until_max_depth"), "hipdyn worn-cup"),
 }
 #: the two datasets ``hipdyn wear`` writes for a wear run: its wear map and its spatial trajectory
 RUN_KINDS = ("wear", "spatial")
