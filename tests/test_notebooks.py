@@ -165,6 +165,7 @@ def test_report_builds_and_shows_the_table2_csv(small):
     assert "<h2>Beyond the article</h2>" in page
     for ident in ("spatial-planar", "wear-saikko", "wear-study", "head-size", "wear-compare"):
         assert f'id="{ident}"' in page, ident
+    assert "The configuration has no <code>worn_cup</code> entry" in page
     compare = _Table("wear-compare")
     compare.feed(page)
     law = [r for r in compare.rows if r and r[2] == "V(28)/V(22), Archard volume law (any k)"][0]
@@ -203,7 +204,8 @@ def _beyond_inputs(tmp, small, png) -> dict:
     return {"spatial_case_paths": {"fig08a": str(sp)},
             "wear_run_paths": {"fig08a": {"wear": str(wear), "wear_png": png, "spatial_png": png}},
             "wear_study_path": str(study), "wear_study_png": png,
-            "wear_compare_path": str(_fake_wear_compare_table(tmp / "wear_compare.csv"))}
+            "wear_compare_path": str(_fake_wear_compare_table(tmp / "wear_compare.csv")),
+            "worn_cup_paths": {}}  # the small configuration has no worn_cup entry (tests/test_worn_cup_run.py)
 
 
 def _fake_wear_compare_table(path):
@@ -275,6 +277,7 @@ RULE_NOTEBOOKS = {
     "WEAR_NOTEBOOK_SOURCE": [ROOT / "notebooks" / "wear.ipynb"],
     "SPATIAL_NOTEBOOK_SOURCE": [ROOT / "notebooks" / "spatial.ipynb"],
     "WEAR_STUDY_NOTEBOOK_SOURCE": [ROOT / "notebooks" / "wear_study.ipynb"],
+    "WORN_CUP_NOTEBOOK_SOURCE": [ROOT / "notebooks" / "worn_cup.ipynb"],
 }
 
 
@@ -298,7 +301,7 @@ def test_every_parameter_a_rule_passes_is_one_of_its_notebook():
                 missing = passed - _parameters(json.loads(nb_path.read_text()))
                 assert not missing, f"{smk.name}: rule {rule} passes {sorted(missing)} to {nb_path.name}"
     assert sorted(rules) == ["figure", "report", "spatial_case_figure", "spatial_figure", "study_figure",
-                             "wear_figure", "wear_study_figure"]
+                             "wear_figure", "wear_study_figure", "worn_cup_figure"]
 
 
 # ---------------------------------------------------------------------------------------
@@ -321,6 +324,7 @@ def short_wear(tmp_path_factory):
     iso["load_time_s"] = [t * PERIOD / iso["period_s"] for t in iso["load_time_s"]]
     iso["period_s"] = PERIOD
     data["wear"] = {"fig08a": {"couple": "ceramic_on_polyethylene", "head_diameter_mm": 32.0, "cycles": 2}}
+    data.pop("worn_cup")  # its entry of the wear run needs ceramic_on_polyethylene, which tests below change
     cfg_path = tmp / "config.yaml"
     cfg_path.write_text(yaml.safe_dump(data))
     assert main(["wear", "fig08a", "--config", str(cfg_path), "--couple", "ceramic_on_polyethylene",

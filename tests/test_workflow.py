@@ -90,12 +90,14 @@ def test_dry_run_all_lists_every_expected_job(tmp_path, cfg_real):
     counts = {rule: len(v) for rule, v in jobs.items()}
     # beyond the article: the first Fig. 8 case in 3-D and each wear run with its two figures
     # (the wear study is not in `all`: wear_study.in_report is false)
-    runs = len(cfg_real.wear_runs)
+    runs, cups = len(cfg_real.wear_runs), len(cfg_real.worn_cups)
     assert counts == {
         "inputs": 1, "simulate": len(cfg_real.case_names), "table1": 1, "table2": 1,
         "figure": len(FIGURES), "report": 1, "all": 1,
         "spatial_case": 1, "wear_run": runs, "wear_figure": runs, "spatial_figure": runs,
+        "worn_cup_run": cups, "worn_cup_figure": cups,
     }
+    assert sorted(jobs["worn_cup_run"]) == ["results/worn_cup/fig08a.nc", "results/worn_cup/saikko_1994.nc"]
     assert jobs["spatial_case"] == ["results/spatial_cases/fig08a.nc"] and runs == 1
     assert simulated_cases(jobs) == set(cfg_real.case_names)
     # the article's 11 cases, and those of Figs. 10 and 11 under the printed Eq. 13 for the report
@@ -353,6 +355,11 @@ def test_the_workflow_runs_as_a_module_of_another_workflow(tmp_path):
     ("wear_fig08a", {"wear_run": ["results/wear/fig08a.nc"], "wear_figure": ["results/figures/wear_fig08a.png"]}),
     ("spatial_fig08a", {"wear_run": ["results/wear/fig08a.nc"], "spatial_figure": ["results/figures/spatial_fig08a.png"]}),
     # a hipdyn wear-compare job per simulator of the `simulators` section, then the table
+    # a hipdyn worn-cup job per entry of the `worn_cup` section, and its figure
+    ("worn_cup", {"worn_cup_run": ["results/worn_cup/fig08a.nc", "results/worn_cup/saikko_1994.nc"],
+                  "worn_cup_figure": ["results/figures/worn_cup_fig08a.png", "results/figures/worn_cup_saikko_1994.png"]}),
+    ("worn_cup_fig08a", {"worn_cup_run": ["results/worn_cup/fig08a.nc"],
+                         "worn_cup_figure": ["results/figures/worn_cup_fig08a.png"]}),
     ("wear_compare", {"wear_compare_run": [f"results/wear_compare/{s}/runs.csv" for s in
                                            ("head_size_series", "head_size_series_iso_motion",
                                             "head_size_series_open_paths", "saikko_1994")],
@@ -380,10 +387,11 @@ def test_the_figures_beyond_the_article_are_notebooks_with_report_captions(tmp_p
     """The wear, spatial and wear-study figure jobs run their notebook with papermill (none a
     `hipdyn ...-figure` command), write the executed notebook as their log, and their PNG is
     in Snakemake's report with a caption file that exists."""
-    proc = snakemake(tmp_path, "-n", "-p", "wear", "wear_study", "results/figures/spatial_case_fig08a.png", check=True)
+    proc = snakemake(tmp_path, "-n", "-p", "wear", "wear_study", "worn_cup", "results/figures/spatial_case_fig08a.png",
+                     check=True)
     text = proc.stdout + proc.stderr
     for rule, notebook in (("wear_figure", "wear"), ("spatial_figure", "spatial"), ("spatial_case_figure", "spatial"),
-                           ("wear_study_figure", "wear_study")):
+                           ("wear_study_figure", "wear_study"), ("worn_cup_figure", "worn_cup")):
         block = re.search(rf"^(?:local)?rule {rule}:\n(.*?)\n\n", text, flags=re.M | re.S)
         assert block, rule
         assert re.search(rf"^Shell command: python -m hipdyn.warm papermill \S*notebooks/{notebook}\.ipynb results/notebooks/\S+\.ipynb -k hipdyn "
@@ -391,7 +399,7 @@ def test_the_figures_beyond_the_article_are_notebooks_with_report_captions(tmp_p
     assert not re.search(r"hipdyn (wear|spatial|wear-study)-figure", text)
     rules = "\n".join(p.read_text() for p in sorted((ROOT / "workflow" / "rules").glob("*.smk")))
     captions = re.findall(r'caption="\.\./report/(\w+\.rst)"', rules)
-    assert {"wear.rst", "spatial.rst", "spatial_case.rst", "wear_study.rst"} <= set(captions)
+    assert {"wear.rst", "spatial.rst", "spatial_case.rst", "wear_study.rst", "worn_cup.rst"} <= set(captions)
     assert all((ROOT / "workflow" / "report" / c).is_file() for c in captions), captions
 
 

@@ -20,6 +20,7 @@ from hipdyn.config.schema import SCHEMA_PATH
 from hipdyn.io.archive import archive_name
 from hipdyn.io.chunks import chunk_fingerprint
 from hipdyn.io.wear_study_dataset import chunk_fingerprint as wear_study_chunk_fingerprint
+from hipdyn.io.worn_cup_dataset import worn_cup_fingerprint
 from hipdyn.io.inputs import cycle_sha256
 from hipdyn.io.provenance import sha256
 
@@ -159,6 +160,7 @@ REPORT_CODE = code_of(
     "hipdyn.analysis.tables",
     "hipdyn.analysis.readings",
     "hipdyn.figures.readings",
+    "hipdyn.figures.worn_cup",
     "hipdyn.io.wear_compare",
 )
 
@@ -466,16 +468,55 @@ def input_runs_dir(wildcards, input):
 def simulator_gait_files(wildcards):
     """The gait CSV file a simulator's load reads (`load.gait_csv`, relative to the
     configuration file's folder), as an input (none for a waveform given in the entry)."""
-    g = simulator_entry(wildcards)["load"].get("gait_csv")
+    return simulator_gait_paths(wildcards.sim)
+
+
+def simulator_gait_paths(name):
+    """The gait CSV file of simulator ``name`` (:func:`simulator_gait_files`), as a list."""
+    g = (HIPDYN_CONFIG.data.get("simulators") or {})[name]["load"].get("gait_csv")
     if g is None:
         return []
     return [str(Path(g) if HIPDYN_CONFIG.root is None else HIPDYN_CONFIG.root / g)]
 
 
+# Cups that wear (config `worn_cup`; workflow/rules/worn_cup.smk): the steady cycle of a wear
+# run or a simulator worn into the cup with the surface updated (`hipdyn worn-cup NAME`, one
+# dataset each), and its figure (notebooks/worn_cup.ipynb).
+WORN_CUPS = list(HIPDYN_CONFIG.worn_cups)
+WORN_CUP_NC = "results/worn_cup/{wcup}.nc"
+WORN_CUP_PNG = "results/figures/worn_cup_{wcup}.png"
+WORN_CUP_PDF = "results/figures/worn_cup_{wcup}.pdf"
+WORN_CUP_NOTEBOOK = "results/notebooks/worn_cup_{wcup}.ipynb"
+WORN_CUP_NOTEBOOK_SOURCE = workflow_source("notebooks/worn_cup.ipynb")
+# the job runs hipdyn.runs.worn_cup (the source's spatial run, the elastic foundation and the
+# wearing cup of analysis/, the dataset's layout of io/) and writes with hipdyn.io.netcdf; the
+# figure's notebook imports the config loader and hipdyn.figures.worn_cup (which checks the dataset)
+WORN_CUP_CODE = code_of("hipdyn.config", "hipdyn.runs.worn_cup", "hipdyn.io.netcdf")
+WORN_CUP_FIGURE_CODE = code_of("hipdyn.config", "hipdyn.figures.worn_cup")
+
+
+def worn_cup_sha256(wildcards):
+    """The params trigger of a worn cup's job: the SHA-256 of its entry, its source's entry (a
+    wear run or a simulator) and its base case's merged configuration (an edit of one entry
+    reruns its job alone; the dataset records the same fingerprint, which its figure checks)."""
+    return worn_cup_fingerprint(HIPDYN_CONFIG, wildcards.wcup)
+
+
+def worn_cup_gait_files(wildcards):
+    """The gait CSV file the worn cup's source reads (a wear run's `gait_csv`, a simulator's
+    `load.gait_csv`, relative to the configuration file's folder), as an input; none for the
+    ISO 14242-1 motion or a waveform given in the entry."""
+    wc = HIPDYN_CONFIG.worn_cup(wildcards.wcup)
+    if wc.source == "wear_run":
+        path = HIPDYN_CONFIG.gait_path(wc.source_name)
+        return [str(path)] if path else []
+    return simulator_gait_paths(wc.source_name)
+
+
 # What the report's section "Beyond the article" reads (workflow/rules/report.smk): the
-# spatial cases, each wear run's dataset and two figures, and the wear study when
-# `wear_study.in_report` is true; and what `all` builds beyond it (the wear runs' figures as
-# PDF too, and then the wear study's PDF).
+# spatial cases, each wear run's dataset and two figures, each worn cup's dataset and figure,
+# and the wear study when `wear_study.in_report` is true; and what `all` builds beyond it (the
+# wear runs' and worn cups' figures as PDF too, and then the wear study's PDF).
 REPORT_WEAR_STUDY = [WEAR_STUDY_NC, WEAR_STUDY_PNG] if WEAR_STUDY and WEAR_STUDY.in_report else []
 REPORT_BEYOND_PARAMETERS = {
     "spatial_case_paths": {name: SPATIAL_CASE_NC.format(scase=name) for name in SPATIAL_CASES},
@@ -489,5 +530,12 @@ REPORT_BEYOND_PARAMETERS = {
     },
     "wear_study_path": REPORT_WEAR_STUDY[0] if REPORT_WEAR_STUDY else "",
     "wear_study_png": REPORT_WEAR_STUDY[1] if REPORT_WEAR_STUDY else "",
+    "worn_cup_paths": {
+        name: {"worn_cup": WORN_CUP_NC.format(wcup=name), "png": WORN_CUP_PNG.format(wcup=name)} for name in WORN_CUPS
+    },
 }
-ALL_BEYOND = expand([WEAR_PDF, SPATIAL_PDF], wcase=list(WEAR_RUNS)) + ([WEAR_STUDY_PDF] if REPORT_WEAR_STUDY else [])
+ALL_BEYOND = (
+    expand([WEAR_PDF, SPATIAL_PDF], wcase=list(WEAR_RUNS))
+    + expand(WORN_CUP_PDF, wcup=WORN_CUPS)
+    + ([WEAR_STUDY_PDF] if REPORT_WEAR_STUDY else [])
+)

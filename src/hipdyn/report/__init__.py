@@ -21,7 +21,7 @@ from .sections import (assumptions_html, claims_at_fit_html, claims_table_html, 
                        frequencies_html, friction_cases_html, head_size_html, rebuild_html,
                        spatial_planar_html, SQUEAK_HZ, table1_html, TABLE2_COLUMNS, table2_html,
                        table2_rows_from_csv, variants_html, VIBRATION_CLAIMS, wear_compare_html,
-                       wear_saikko_html, wear_study_html)
+                       wear_saikko_html, wear_study_html, worn_cup_html)
 
 __all__ = [
     "esc",
@@ -53,4 +53,5 @@ __all__ = [
     "wear_study_html",
     "head_size_html",
     "wear_compare_html",
+    "worn_cup_html",
 ]

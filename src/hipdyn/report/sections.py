@@ -1,8 +1,8 @@
 """The sections of the reproduction report (``notebooks/report.ipynb``): Tables 1 and 2, the
 claims table (C1-C12, :mod:`hipdyn.analysis.claims`) with its supporting per-case tables, the
 assumptions, the frequency of the vibration, the model variants and the claims at the fit,
-and the spatial model, wear, the wear study and the like-for-like wear comparisons beyond the
-article; built from the configuration, the table CSV files and the datasets with the primitives
+and the spatial model, wear, the wear study, the like-for-like wear comparisons and the cups that
+wear beyond the article; built from the configuration, the table CSV files and the datasets with the primitives
 of :mod:`hipdyn.report.html`.
 
 The results shown come from the configuration, a CSV file or a dataset; the published values
@@ -474,3 +474,32 @@ def wear_compare_html(table: list[dict]) -> str:
     their ratio and what still differs; numbers to 4 digits, text as it is."""
     rows = [[esc(v) if isinstance(v, str) else fmt(v) for v in (r[k] for k, _ in WEAR_COMPARE_COLUMNS)] for r in table]
     return html_table([esc(h) for _, h in WEAR_COMPARE_COLUMNS], rows, "wear-compare")
+
+
+def worn_cup_html(datasets: dict) -> str:
+    """The worn cups (``results/worn_cup/<name>.nc``, ``hipdyn worn-cup``): per entry of
+    ``datasets`` (name -> dataset, in the configuration's order) its source, the cycles worn
+    [10^6] and the update interval [10^6 cycles], the volume at the end with and without the
+    update [mm3], and the cycle counts [10^6] until which the linear extrapolation of the
+    volume and of the deepest point holds within the dataset's tolerance (5 %)."""
+    rows, tol = [], None
+    for name, ds in datasets.items():
+        a = ds.attrs
+        tol = float(a["linear_tolerance"])
+        until = []
+        for quantity in ("volume", "max_depth"):
+            v = float(a[f"linear_holds_until_{quantity}"])
+            until.append(f"beyond {float(a['million_cycles']):g}" if math.isnan(v) else fmt(v * 1e-6, 3))
+        rows.append([esc(name), esc(a["worn_cup_source_label"]), f"{float(a['million_cycles']):g}",
+                     f"{float(a['update_every_million_cycles']):g}", fmt(float(ds["volume"][-1]) * 1e9, 4),
+                     fmt(float(ds["volume_linear"][-1]) * 1e9, 4), *until])
+    if not rows:
+        return ("<p>The configuration has no <code>worn_cup</code> entry: add one (docs/spatial.md, section 14) and "
+                "<code>snakemake -j2</code> builds it with this report.</p>")
+    pct = f"{tol:.0%}".replace("%", " %")
+    return html_table(["entry", "source", "10<sup>6</sup> cycles", "update every (10<sup>6</sup> cycles)",
+                       "volume, updated (mm<sup>3</sup>)", "volume, linear (mm<sup>3</sup>)",
+                       f"linear volume within {pct} until (10<sup>6</sup> cycles)",
+                       f"linear deepest point within {pct} until (10<sup>6</sup> cycles)"], rows, "worn-cup",
+                      "Cups that wear: the surface updated with the elastic-foundation wear map of the steady cycle, "
+                      "against the linear extrapolation of its first cycle")
