@@ -5,7 +5,7 @@ its own frame (:data:`NOT_APPLICABLE`, each with its reason).
 The datasets are small ones made here by the writers of the pipeline: a case (5 ms), the
 inputs, Table 2 (its case on 0.105-0.111 s), a grid study and a model-variants study
 (2-3 ms points), a wear study gathered from made-up point summaries, and a wear run, its
-trajectory and a planar case run in the spatial model (3 ms cycles)."""
+trajectory, a planar case run in the spatial model and a worn cup (3 ms cycles)."""
 
 from __future__ import annotations
 
@@ -125,13 +125,17 @@ def _spatial_and_wear(config_data, tmp) -> dict:
     iso["period_s"] = 0.003
     d["cases"]["fig08a"]["time"] = {"end_s": 0.003}
     d.pop("table2")  # its rows read the cases at 0.11 s
+    d["worn_cup"] = {"fig08a": {**d["worn_cup"]["fig08a"], "million_cycles": 0.5, "update_every_million_cycles": 0.25,
+                                "polar_cells": 10, "azimuth_cells": 20}}
     cfg = tmp / "short.yaml"
     cfg.write_text(yaml.safe_dump(d))
-    out = {"wear": tmp / "wear.nc", "spatial": tmp / "spatial.nc", "spatial_case": tmp / "spatial_case.nc"}
+    out = {"wear": tmp / "wear.nc", "spatial": tmp / "spatial.nc", "spatial_case": tmp / "spatial_case.nc",
+           "worn_cup": tmp / "worn_cup.nc"}
     assert main(["wear", "fig08a", "--config", str(cfg), "--couple", "ceramic_on_polyethylene", "--head-diameter-mm", "32",
                  "--cycles", "2", "--output-step-s", "1e-5", "--wear-out", str(out["wear"]),
                  "--spatial-out", str(out["spatial"])]) == 0
     assert main(["spatial-case", "fig08a", "--config", str(cfg), "--out", str(out["spatial_case"])]) == 0
+    assert main(["worn-cup", "fig08a", "--config", str(cfg), "--out", str(out["worn_cup"])]) == 0
     return out
 
 
@@ -155,11 +159,12 @@ def _study(cfg: Config, name: str, tmp):
     return write_netcdf(study_dataset(cfg, name, summaries), tmp / f"{name}.nc")
 
 
-KINDS = ("case", "inputs", "table2", "study", "variants_study", "wear_study", "wear", "spatial", "spatial_case")
+KINDS = ("case", "inputs", "table2", "study", "variants_study", "wear_study", "wear", "spatial", "spatial_case",
+         "worn_cup")
 #: the ACDD id of each: its type, its name, and the start of its configuration's SHA-256
 PREFIX = {"case": "case-fig08b", "inputs": "inputs-iso14242_1", "table2": "table2", "study": "study-mini",
           "variants_study": "study-model_variants", "wear_study": "wear_study", "wear": "wear-fig08a",
-          "spatial": "spatial-fig08a", "spatial_case": "spatial-fig08a"}
+          "spatial": "spatial-fig08a", "spatial_case": "spatial-fig08a", "worn_cup": "worn_cup-fig08a"}
 
 
 @pytest.mark.parametrize("checker", CHECKERS)
@@ -219,6 +224,7 @@ ANGLES = {
     "study": ("alpha_min", "alpha_max"),
     "variants_study": ("alpha_min", "alpha_max"),
     "wear": ("polar", "azimuth"),
+    "worn_cup": ("polar", "azimuth"),
 }
 
 
