@@ -86,29 +86,26 @@ def holds_until(ds: xr.Dataset, quantity: str) -> float | None:
 
 def _history_panel(ax, ds, quantity: str, scale: float, ylabel: str, unit: str):
     """One quantity against 10^6 cycles: updated (markers at the updates) and linear, with the
-    cycle count where they part by the tolerance marked; the values at the end written in
-    the lower right corner."""
+    cycle count where they part by the tolerance marked; the legend gives the values at the
+    end and that cycle count."""
     mc = ds["cycles"].values * 1e-6
     y, lin = ds[quantity].values * scale, ds[f"{quantity}_linear"].values * scale
-    ax.plot(mc, y, "o-", ms=2.2, color=COLOR, label="surface updated")
-    ax.plot(mc, lin, "--", color=REF_COLOR, label="linear (no update)")
+    end = f"{mc[-1]:g}" + r" $\times 10^6$"
+    ax.plot(mc, y, "o-", ms=2.2, color=COLOR, label=f"updated: {y[-1]:.3g} {unit} at {end}")
+    ax.plot(mc, lin, "--", color=REF_COLOR, label=f"linear, no update: {lin[-1]:.3g} {unit}")
     tol = float(ds.attrs["linear_tolerance"])
     until = holds_until(ds, quantity)
     if until is None:
-        note = f"within {tol:.0%} of linear throughout"
+        ax.plot([], [], " ", label=f"within {tol:.0%} of linear throughout")
     else:
         at = until * 1e-6
-        ax.axvline(at, color="0.35", ls=":", lw=0.9)
+        ax.axvline(at, color="0.35", ls=":", lw=0.9, label=f"{tol:.0%} apart after {at:.2g}" + r" $\times 10^6$")
         ax.plot([at], [np.interp(at, mc, y)], "o", ms=4.5, mfc="none", mec="0.2", mew=0.8)
-        note = f"{tol:.0%} apart after {at:.2g}" + r" $\times 10^6$ cycles"
     ax.set_xlabel(r"walking cycles ($10^6$)")
     ax.set_ylabel(ylabel)
     ax.set_xlim(0.0, mc[-1] * 1.02)
-    ax.set_ylim(0.0, max(y.max(), lin.max()) * 1.08)
-    ax.legend(loc="upper left")
-    ax.text(0.97, 0.04, f"at {mc[-1]:g}" + r" $\times 10^6$" + f": {y[-1]:.3g} {unit}\n(linear {lin[-1]:.3g} {unit})\n{note}",
-            transform=ax.transAxes, ha="right", va="bottom", fontsize=6.3,
-            bbox={"facecolor": "white", "edgecolor": "none", "alpha": 0.85, "pad": 1.0})
+    ax.set_ylim(0.0, max(y.max(), lin.max()) * 1.32)  # room for the legend above the curves
+    ax.legend(loc="upper left", fontsize=6.0, frameon=True, framealpha=0.9, edgecolor="none", borderaxespad=0.3)
 
 
 def plot_worn_cup(ds: xr.Dataset):
