@@ -88,15 +88,18 @@ def cfg_real():
 def test_dry_run_all_lists_every_expected_job(tmp_path, cfg_real):
     jobs = planned(snakemake(tmp_path, "-n", check=True))
     counts = {rule: len(v) for rule, v in jobs.items()}
-    # beyond the article: the first Fig. 8 case in 3-D and each wear run with its two figures
-    # (the wear study is not in `all`: wear_study.in_report is false)
+    # beyond the article: the first Fig. 8 case in 3-D, each wear run with its two figures, each
+    # worn cup with its figure, and the like-for-like comparisons of every simulator with their
+    # table (the wear study is not in `all`: wear_study.in_report is false)
     runs, cups = len(cfg_real.wear_runs), len(cfg_real.worn_cups)
     assert counts == {
         "inputs": 1, "simulate": len(cfg_real.case_names), "table1": 1, "table2": 1,
         "figure": len(FIGURES), "report": 1, "all": 1,
         "spatial_case": 1, "wear_run": runs, "wear_figure": runs, "spatial_figure": runs,
         "worn_cup_run": cups, "worn_cup_figure": cups,
+        "wear_compare_run": len(cfg_real.simulators), "wear_compare_table": 1,
     }
+    assert len(cfg_real.simulators) == 4
     assert sorted(jobs["worn_cup_run"]) == ["results/worn_cup/fig08a.nc", "results/worn_cup/saikko_1994.nc"]
     assert jobs["spatial_case"] == ["results/spatial_cases/fig08a.nc"] and runs == 1
     assert simulated_cases(jobs) == set(cfg_real.case_names)

@@ -518,6 +518,8 @@ def worn_cup_gait_files(wildcards):
 # and the wear study when `wear_study.in_report` is true; and what `all` builds beyond it (the
 # wear runs' and worn cups' figures as PDF too, and then the wear study's PDF).
 REPORT_WEAR_STUDY = [WEAR_STUDY_NC, WEAR_STUDY_PNG] if WEAR_STUDY and WEAR_STUDY.in_report else []
+# the like-for-like comparisons' table, when the configuration has simulators
+REPORT_WEAR_COMPARE = [WEAR_COMPARE_TABLE] if SIMULATORS else []
 REPORT_BEYOND_PARAMETERS = {
     "spatial_case_paths": {name: SPATIAL_CASE_NC.format(scase=name) for name in SPATIAL_CASES},
     "wear_run_paths": {
@@ -530,6 +532,7 @@ REPORT_BEYOND_PARAMETERS = {
     },
     "wear_study_path": REPORT_WEAR_STUDY[0] if REPORT_WEAR_STUDY else "",
     "wear_study_png": REPORT_WEAR_STUDY[1] if REPORT_WEAR_STUDY else "",
+    "wear_compare_path": REPORT_WEAR_COMPARE[0] if REPORT_WEAR_COMPARE else "",
     "worn_cup_paths": {
         name: {"worn_cup": WORN_CUP_NC.format(wcup=name), "png": WORN_CUP_PNG.format(wcup=name)} for name in WORN_CUPS
     },

@@ -2,8 +2,8 @@
 # results/notebooks/report.ipynb, the job's log), converted by `hipdyn html` to one HTML page
 # without code cells that needs no network (figures inlined, no require.js nor MathJax).
 # Its section "Beyond the article" reads the spatial run of the first Fig. 8 case, the wear
-# runs of the config's `wear` section, the worn cups of its `worn_cup` section and, with
-# `wear_study.in_report: true`, the wear study.
+# runs of the config's `wear` section, the worn cups of its `worn_cup` section, the comparison
+# table of its `simulators` and, with `wear_study.in_report: true`, the wear study.
 
 
 rule report:
@@ -15,11 +15,13 @@ rule report:
         table1=TABLE1_CSV,
         table2=TABLE2_CSV,
         figures=expand(FIGURE_PNG, fig=FIGURES),
-        # beyond the article (wear.smk, spatial_cases.smk, wear_study.smk, worn_cup.smk): fixed by the configuration
+        # beyond the article (wear.smk, spatial_cases.smk, wear_study.smk, worn_cup.smk, wear_compare.smk): fixed by the
+        # configuration
         spatial_cases=expand(SPATIAL_CASE_NC, scase=SPATIAL_CASES),
         wear=expand([WEAR_NC, WEAR_PNG, SPATIAL_PNG], wcase=list(WEAR_RUNS)),
         wear_study=REPORT_WEAR_STUDY,
         worn_cup=expand([WORN_CUP_NC, WORN_CUP_PNG], wcup=WORN_CUPS),
+        wear_compare=REPORT_WEAR_COMPARE,
         code=REPORT_CODE,
     output:
         report(REPORT_HTML, caption="../report/reproduction.rst", category="Report"),

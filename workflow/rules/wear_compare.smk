@@ -4,6 +4,7 @@
 # wear-compare-table); paths and param functions in common.smk:
 #   snakemake -j2 wear_compare    results/wear_compare/<simulator>/runs.csv, and
 #                                 results/wear_compare/table.csv (ours, published, ratio, what differs)
+# The table is an input of the report, so `snakemake -j2` (rule all) builds it too.
 # A simulator's runs rerun when its entry, its base case's configuration, its gait CSV or the
 # code they run changes; editing one simulator reruns only its runs (and the table).
 
