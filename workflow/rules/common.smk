@@ -502,6 +502,13 @@ def worn_cup_sha256(wildcards):
     return worn_cup_fingerprint(HIPDYN_CONFIG, wildcards.wcup)
 
 
+def worn_cup_priority(wildcards):
+    """Scheduling priority of a worn cup's job, on the scale of `case_priority` (a 1 s case,
+    1000, takes some 20 s): 400 per update of the surface (some 8 s each for the 10 000 samples
+    of a walking cycle on the default grid), so that the longest jobs of `all` start first."""
+    return 400 * HIPDYN_CONFIG.worn_cup(wildcards.wcup).updates
+
+
 def worn_cup_gait_files(wildcards):
     """The gait CSV file the worn cup's source reads (a wear run's `gait_csv`, a simulator's
     `load.gait_csv`, relative to the configuration file's folder), as an input; none for the

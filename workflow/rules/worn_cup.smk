@@ -21,6 +21,7 @@ rule worn_cup_run:
         worn_cup=WORN_CUP_NC,
     log:
         "results/logs/worn_cup/{wcup}.log",
+    priority: worn_cup_priority
     threads: 1
     params:
         worn_cup_sha256=worn_cup_sha256,
