@@ -235,7 +235,7 @@ def build_parser():
                                      "update_every_million_cycles by the elastic-foundation wear map, and write the "
                                      "volume and deepest point at each update beside their linear extrapolation, the "
                                      "final recession map and the cycle counts until which the extrapolation holds "
-                                     "within 5 %% (docs/spatial.md, section 14).")
+                                     "within 5 % (docs/spatial.md, section 14).")
     pc2.add_argument("name", help="the entry, a key of the configuration's worn_cup section")
     pc2.add_argument("--config", default=DEFAULT_CONFIG, help=CONFIG_HELP)
     pc2.add_argument("--out", help="the dataset to write (default results/worn_cup/NAME.nc)")
