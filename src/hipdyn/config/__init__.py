@@ -5,7 +5,9 @@ expansion of parameter studies into cases.
 * :mod:`.studies` -- a study's grid of points as case overrides;
 * :mod:`.resources` -- the resource estimates of a case and their bounds;
 * :mod:`.loading` -- :class:`Config`, which checks a file and builds its cases, and
-  :func:`load_config`, the check every entry point makes.
+  :func:`load_config`, the check every entry point makes;
+* :mod:`.simulators`, :mod:`.worn_cup` -- the hip simulators' inputs and the cups that wear,
+  checked.
 """
 
 from .loading import Config, case_from_dataset, case_from_record, load_config

@@ -1,3 +1,4 @@
-"""Figures: the style (:mod:`.style`), the article's figures (:mod:`.article`) and the
-parameter studies' figures (:mod:`.studies`).  The notebooks call these and save with
+"""Figures: the style (:mod:`.style`), the article's figures (:mod:`.article`), the
+parameter studies' figures (:mod:`.studies`), the spatial model's and wear's (:mod:`.wear`)
+and the worn cup's (:mod:`.worn_cup`).  The notebooks call these and save with
 :func:`.style.save_figure`."""

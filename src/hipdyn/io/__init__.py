@@ -11,6 +11,7 @@ runs the engines and :mod:`hipdyn.analysis`); io lays them out, writes and reads
 * :mod:`.chunks` -- a study's item summaries and chunk files, and their fingerprints;
 * :mod:`.study_dataset`, :mod:`.wear_study_dataset` -- the attributes of a study's gathered dataset;
 * :mod:`.spatial_dataset` -- a spatial trajectory and its wear map;
+* :mod:`.worn_cup_dataset` -- a cup that wears, and the fingerprint of its configuration;
 * :mod:`.inputs` -- the walking-cycle inputs file;
 * :mod:`.tables` -- Tables 1 and 2 as CSV and NetCDF;
 * :mod:`.archive` -- the zip of every dataset; :mod:`.unpack` -- its checked restore.

@@ -13,7 +13,9 @@ name and returning what the job writes.
 * :mod:`.tables` -- Tables 1 and 2 (``hipdyn table1``, ``hipdyn table2``);
 * :mod:`.wear_compare` -- :func:`~.wear_compare.simulator_runs` (``hipdyn wear-compare``: the
   runs of one hip simulator) and :func:`~.wear_compare.wear_compare_table` (``hipdyn
-  wear-compare-table``: the comparison table from the runs of them all).
+  wear-compare-table``: the comparison table from the runs of them all);
+* :mod:`.worn_cup` -- :func:`~.worn_cup.run_worn_cup` (``hipdyn worn-cup``: a cup that wears,
+  an entry of the configuration's ``worn_cup`` section).
 
 The runs layer sits above :mod:`hipdyn.engines` and :mod:`hipdyn.analysis`, which compute,
 and :mod:`hipdyn.io`, which only lays out and writes files; the command line calls it.  This
