@@ -380,3 +380,16 @@ def test_a_simulator_run_gives_each_law_its_integrals(data):
         assert 0.8 < r["work_volume_Nm"] / r["load_sliding_Nm"] < 1.2
         assert r["area_sliding_m3"] > 0.0
     assert rows[0]["load_sliding_Nm"] == rows[1]["load_sliding_Nm"]  # one run, two fields
+
+
+def test_a_simulators_liner_thickness_reaches_its_elastic_foundation(data):
+    """simulators.NAME.liner_thickness_mm is the thickness of the elastic foundation its runs
+    use (the couple's 5 mm without it); Hertz's field has none."""
+    from hipdyn.analysis.wear_compare import contact_models, simulator_case
+
+    d = _with(data, "saikko_1994", lambda s: s.update(liner_thickness_mm=3.0))
+    for cfg, h in ((Config(d), 3e-3), (Config(data), 5e-3)):
+        sim = cfg.simulator("saikko_1994")
+        case, _ = simulator_case(cfg, sim, sim.head_diameters[0])
+        models = contact_models(case, sim.couple, sim.liner_thickness)
+        assert models["elastic_foundation"].thickness == pytest.approx(h) and not hasattr(models["hertz"], "thickness")

@@ -81,17 +81,18 @@ def simulator_case(cfg, sim, head_diameter: float):
     return dataclasses.replace(case, motion=sim.motion(), load_direction=sim.load_direction), frac
 
 
-def contact_models(case, couple: str) -> dict:
+def contact_models(case, couple: str, thickness: float | None = None) -> dict:
     """name -> contact model (``pressure(grid, n, f_n, depth=None)``) of a case of ``couple``:
     ``hertz``, Hertz's field with the case's K_a (:class:`hipdyn.analysis.cup_contact.HertzPatch`),
     and, for a couple with a polyethylene liner, ``elastic_foundation``, the liner's
-    (:meth:`hipdyn.analysis.cup_contact.ElasticFoundation.for_couple`, its 5 mm thickness)."""
+    (:meth:`hipdyn.analysis.cup_contact.ElasticFoundation.for_couple`) of ``thickness`` h [m]
+    (None: the couple's, 5 mm)."""
     from ..model.materials import COUPLES
     from .cup_contact import ElasticFoundation, HertzPatch
 
     models = {"hertz": HertzPatch(case.base.contact_radius_coefficient)}
     if COUPLES[couple].liner_thickness is not None:
-        models["elastic_foundation"] = ElasticFoundation.for_couple(couple, case.base.ball_radius)
+        models["elastic_foundation"] = ElasticFoundation.for_couple(couple, case.base.ball_radius, thickness=thickness)
     return models
 
 
@@ -114,7 +115,7 @@ def run_simulator(cfg, name: str, engine: str | None = None, grid_cells=(90, 180
         grid = CupGrid(case.base.geometry.cup_radius, *grid_cells)
         area = grid.area.ravel()
         peak = float(np.max(SpatialModel(case).load_magnitude_array(np.linspace(0.0, sim.period, 4001))))
-        for cm_name, cm in contact_models(case, sim.couple).items():
+        for cm_name, cm in contact_models(case, sim.couple, sim.liner_thickness).items():
             t1 = time.perf_counter()
             ints = cell_integrals(grid, cm, d["n"][:, sel], d["f_n"][sel], d["omega"][:, sel], case.base.output_step,
                                   case.base.ball_radius)
