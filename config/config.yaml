@@ -200,8 +200,8 @@ simulators:
       internal_external: {mean_deg: -4.0, amplitude_deg: 6.0, phase_deg: 90.0}
     load: {axis: superior_inferior, shape: sinusoidal, peak_N: 2000.0, minimum_N: 300.0, peak_time_s: 0.3}
 
-# Cups that wear (hipdyn.config.worn_cup; `snakemake -j2 worn_cup`, and part of `all` for the
-# report; docs/spatial.md, section 14): the steady cycle of a wear run or of a simulator, its
+# Cups that wear (hipdyn.config.worn_cup; `snakemake -j2 worn_cup`; an entry with in_report: true
+# joins `all` and the report; docs/spatial.md, section 14): the steady cycle of a wear run or of a simulator, its
 # elastic-foundation wear map laid into the cup's surface every update_every_million_cycles,
 # beside the linear extrapolation.  The couple needs a polyethylene liner and a wear factor
 # (ceramic_on_polyethylene); the liner is the couple's 5 mm (Plank et al. 2007) unless an entry
@@ -211,11 +211,13 @@ worn_cup:
     wear_run: fig08a                    # the wear run of section 8 (32 mm zirconia head on UHMWPE)
     million_cycles: 10.0                # docs/spatial.md, section 14 (our choice there)
     update_every_million_cycles: 0.25   # docs/spatial.md, section 14 (our choice there)
+    in_report: false                    # 40 updates, 5-6 min of one core: snakemake -j2 worn_cup
   saikko_1994:
     simulator: saikko_1994              # its one head, 32 mm
     # Saikko, Wear 176 (1994) 207-212, abstract: "for five million walking cycles"
     million_cycles: 5.0
     update_every_million_cycles: 0.25   # our choice (as fig08a)
+    in_report: false                    # 20 updates, about 3 min of one core: snakemake -j2 worn_cup
 
 cases:
   # Figs. 8-9 (R_b = 20 mm, four initial conditions); fig08a is also Table 2's R_b 20 / c 50 row

@@ -103,7 +103,7 @@ def test_init_from_the_installed_package_plans_the_article_with_the_installed_wo
     # the article's 11 cases and those of Figs. 10 and 11 under the printed Eq. 13
     assert counts == {"inputs": 1, "simulate": 13, "table1": 1, "table2": 1, "figure": 8, "report": 1, "all": 1,
                       "spatial_case": 1, "wear_run": 1, "wear_figure": 1, "spatial_figure": 1,
-                      "worn_cup_run": 2, "worn_cup_figure": 2, "wear_compare_run": 4, "wear_compare_table": 1}, out[-2000:]
+                      "wear_compare_run": 4, "wear_compare_table": 1}, out[-2000:]
     # the notebooks are the installed package's, not the repository's
     assert str(installed / "hipdyn" / "pipeline" / "notebooks" / "fig09.ipynb") in out
     assert str(ROOT / "notebooks") not in out

@@ -88,19 +88,17 @@ def cfg_real():
 def test_dry_run_all_lists_every_expected_job(tmp_path, cfg_real):
     jobs = planned(snakemake(tmp_path, "-n", check=True))
     counts = {rule: len(v) for rule, v in jobs.items()}
-    # beyond the article: the first Fig. 8 case in 3-D, each wear run with its two figures, each
-    # worn cup with its figure, and the like-for-like comparisons of every simulator with their
-    # table (the wear study is not in `all`: wear_study.in_report is false)
-    runs, cups = len(cfg_real.wear_runs), len(cfg_real.worn_cups)
+    # beyond the article: the first Fig. 8 case in 3-D, each wear run with its two figures, and
+    # the like-for-like comparisons of every simulator with their table (neither the wear study
+    # nor a worn cup is in `all`: their in_report is false)
+    runs = len(cfg_real.wear_runs)
     assert counts == {
         "inputs": 1, "simulate": len(cfg_real.case_names), "table1": 1, "table2": 1,
         "figure": len(FIGURES), "report": 1, "all": 1,
         "spatial_case": 1, "wear_run": runs, "wear_figure": runs, "spatial_figure": runs,
-        "worn_cup_run": cups, "worn_cup_figure": cups,
         "wear_compare_run": len(cfg_real.simulators), "wear_compare_table": 1,
     }
-    assert len(cfg_real.simulators) == 4
-    assert sorted(jobs["worn_cup_run"]) == ["results/worn_cup/fig08a.nc", "results/worn_cup/saikko_1994.nc"]
+    assert len(cfg_real.simulators) == 4 and not any(wc.in_report for wc in cfg_real.worn_cups.values())
     assert jobs["spatial_case"] == ["results/spatial_cases/fig08a.nc"] and runs == 1
     assert simulated_cases(jobs) == set(cfg_real.case_names)
     # the article's 11 cases, and those of Figs. 10 and 11 under the printed Eq. 13 for the report
@@ -373,6 +371,19 @@ def test_spatial_and_wear_targets_plan_the_wear_runs_and_no_planar_case(tmp_path
     for rule, outputs in rules.items():
         assert sorted(jobs[rule]) == outputs  # the first output of each job
     assert "simulate" not in jobs and set(jobs) == set(rules) | {target}
+
+
+def test_a_worn_cup_in_the_report_joins_the_default_target(tmp_path, config_data):
+    """With in_report: true in one worn_cup entry, `all` plans that entry's job and figure (and
+    the other entry's neither), and the report reads them."""
+    data = copy.deepcopy(config_data)
+    data["worn_cup"]["saikko_1994"]["in_report"] = True
+    cfg = tmp_path / "in_report.yaml"
+    cfg.write_text(yaml.safe_dump(data, sort_keys=False))
+    out = snakemake(tmp_path, "-n", config=cfg, check=True)
+    jobs = planned(out)
+    assert jobs["worn_cup_run"] == ["results/worn_cup/saikko_1994.nc"]
+    assert jobs["worn_cup_figure"] == ["results/figures/worn_cup_saikko_1994.png"] and "report" in jobs
 
 
 def test_a_wear_study_in_the_report_joins_the_default_target(tmp_path, config_data):

@@ -84,6 +84,7 @@ BAD = [
     (("fig08a", "azimuth_cells"), 2.5, "worn_cup.fig08a.azimuth_cells",
      "worn_cup.fig08a.azimuth_cells: 2.5 must be an integer"),
     (("a/b",), {}, "worn_cup", "worn_cup: the name 'a/b' must match"),
+    (("fig08a", "in_report"), "yes", "worn_cup.fig08a.in_report", "worn_cup.fig08a.in_report: 'yes' must be"),
 ]
 
 

@@ -483,6 +483,8 @@ def simulator_gait_paths(name):
 # run or a simulator worn into the cup with the surface updated (`hipdyn worn-cup NAME`, one
 # dataset each), and its figure (notebooks/worn_cup.ipynb).
 WORN_CUPS = list(HIPDYN_CONFIG.worn_cups)
+# the entries with in_report: true, which the report shows and `all` builds
+REPORT_WORN_CUPS = [name for name, wc in HIPDYN_CONFIG.worn_cups.items() if wc.in_report]
 WORN_CUP_NC = "results/worn_cup/{wcup}.nc"
 WORN_CUP_PNG = "results/figures/worn_cup_{wcup}.png"
 WORN_CUP_PDF = "results/figures/worn_cup_{wcup}.pdf"
@@ -541,11 +543,12 @@ REPORT_BEYOND_PARAMETERS = {
     "wear_study_png": REPORT_WEAR_STUDY[1] if REPORT_WEAR_STUDY else "",
     "wear_compare_path": REPORT_WEAR_COMPARE[0] if REPORT_WEAR_COMPARE else "",
     "worn_cup_paths": {
-        name: {"worn_cup": WORN_CUP_NC.format(wcup=name), "png": WORN_CUP_PNG.format(wcup=name)} for name in WORN_CUPS
+        name: {"worn_cup": WORN_CUP_NC.format(wcup=name), "png": WORN_CUP_PNG.format(wcup=name)}
+        for name in REPORT_WORN_CUPS
     },
 }
 ALL_BEYOND = (
     expand([WEAR_PDF, SPATIAL_PDF], wcase=list(WEAR_RUNS))
-    + expand(WORN_CUP_PDF, wcup=WORN_CUPS)
+    + expand(WORN_CUP_PDF, wcup=REPORT_WORN_CUPS)
     + ([WEAR_STUDY_PDF] if REPORT_WEAR_STUDY else [])
 )

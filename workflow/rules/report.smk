@@ -2,7 +2,7 @@
 # results/notebooks/report.ipynb, the job's log), converted by `hipdyn html` to one HTML page
 # without code cells that needs no network (figures inlined, no require.js nor MathJax).
 # Its section "Beyond the article" reads the spatial run of the first Fig. 8 case, the wear
-# runs of the config's `wear` section, the worn cups of its `worn_cup` section, the comparison
+# runs of the config's `wear` section, the worn cups of its `worn_cup` section with `in_report: true`, the comparison
 # table of its `simulators` and, with `wear_study.in_report: true`, the wear study.
 
 
@@ -20,7 +20,7 @@ rule report:
         spatial_cases=expand(SPATIAL_CASE_NC, scase=SPATIAL_CASES),
         wear=expand([WEAR_NC, WEAR_PNG, SPATIAL_PNG], wcase=list(WEAR_RUNS)),
         wear_study=REPORT_WEAR_STUDY,
-        worn_cup=expand([WORN_CUP_NC, WORN_CUP_PNG], wcup=WORN_CUPS),
+        worn_cup=expand([WORN_CUP_NC, WORN_CUP_PNG], wcup=REPORT_WORN_CUPS),
         wear_compare=REPORT_WEAR_COMPARE,
         code=REPORT_CODE,
     output:

@@ -1,8 +1,8 @@
 # Cups that wear (beyond the article, docs/spatial.md, section 14): each entry of the config's
 # `worn_cup` section, the steady cycle of a wear run or a hip simulator worn into the cup with
 # the surface updated by the elastic-foundation wear map (hipdyn worn-cup NAME), and its figure
-# (notebooks/worn_cup.ipynb); paths and param functions in common.smk.  Part of `rule all`,
-# through the report and ALL_BEYOND:
+# (notebooks/worn_cup.ipynb); paths and param functions in common.smk.  An entry with
+# `in_report: true` is part of `rule all`, through the report and ALL_BEYOND:
 #   snakemake -j2 worn_cup          results/worn_cup/<name>.nc and results/figures/worn_cup_<name>.png/.pdf
 #   snakemake -j2 worn_cup_fig08a   one entry's figure (and its dataset)
 # An entry's job reruns when its entry, its source's entry, its base case's configuration, its

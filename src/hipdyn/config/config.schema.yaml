@@ -574,7 +574,8 @@ properties:
   worn_cup:
     description: >
       Cups that wear (hipdyn worn-cup NAME -> results/worn_cup/NAME.nc and results/figures/worn_cup_NAME.png;
-      workflow target `worn_cup`, and part of `all`: the report shows every entry; docs/spatial.md, section 14): the
+      workflow target `worn_cup`; an entry with in_report true is part of `all` and the report; docs/spatial.md,
+      section 14): the
       steady cycle of a wear run or of a hip simulator, its elastic-foundation wear map laid into the cup's surface
       every update_every_million_cycles, the contact solved again on the worn surface at each update, beside the
       linear extrapolation without the update. Each entry gives exactly one of wear_run and simulator.
@@ -614,6 +615,11 @@ properties:
         million_cycles:
           $ref: "#/$defs/positive"
           description: "the walking cycles to wear [10^6 cycles]"
+        in_report:
+          type: boolean
+          description: >-
+            the reproduction report shows the entry's figure and numbers, and `snakemake -j2` (rule all) builds them;
+            default false (`snakemake -j2 worn_cup` builds every entry)
         update_every_million_cycles:
           $ref: "#/$defs/positive"
           description: >-

@@ -38,7 +38,8 @@ class WornCup:
     radius R_b = R_j + c); ``cycles`` and ``update_every`` [cycles]; ``liner_thickness`` h [m]
     and where it comes from (``liner_thickness_origin``: configured, the simulator's or the
     couple's); ``wear_factor_mm3_per_Nm`` the couple's k [mm3 N-1 m-1]; ``grid_cells``
-    (polar, azimuth) of the cup grid.
+    (polar, azimuth) of the cup grid; ``in_report``: the reproduction report shows the entry
+    (and ``all`` builds it).
     """
 
     name: str
@@ -54,6 +55,7 @@ class WornCup:
     liner_thickness_origin: str
     wear_factor_mm3_per_Nm: float
     grid_cells: tuple = DEFAULT_GRID_CELLS
+    in_report: bool = False
 
     @property
     def cycles(self) -> float:
@@ -162,5 +164,6 @@ def worn_cups_of(data: dict, wear_runs: dict, simulators: dict) -> dict:
         out[name] = WornCup(name=name, source=source_key, source_name=source_name, case=case, couple=couple,
                             head_diameter=head, clearance=clearance, million_cycles=total,
                             update_every_million_cycles=every, liner_thickness=h, liner_thickness_origin=origin,
-                            wear_factor_mm3_per_Nm=cp.wear_factor_mm3_per_Nm, grid_cells=cells)
+                            wear_factor_mm3_per_Nm=cp.wear_factor_mm3_per_Nm, grid_cells=cells,
+                            in_report=bool(spec.get("in_report", False)))
     return out

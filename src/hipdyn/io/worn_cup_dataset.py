@@ -18,7 +18,7 @@ from .provenance import global_attributes, iso_duration, set_content_types, sha2
 
 def worn_cup_fingerprint(cfg, name: str) -> str:
     """SHA-256 of what the configuration's worn cup ``name`` is made from: its ``worn_cup``
-    entry and its source's entry (``wear.RUN`` or ``simulators.SIM``) as written, and the
+    entry (but its ``in_report``) and its source's entry (``wear.RUN`` or ``simulators.SIM``) as written, and the
     merged configuration of the base case.  A gait CSV enters by its path (the workflow's rule
     takes the file itself as an input).
 
@@ -29,7 +29,8 @@ def worn_cup_fingerprint(cfg, name: str) -> str:
     """
     wc = cfg.worn_cup(name)
     section = "wear" if wc.source == "wear_run" else "simulators"
-    entries = {"worn_cup": cfg.data["worn_cup"][name], section: cfg.data[section][wc.source_name]}
+    entry = {k: v for k, v in cfg.data["worn_cup"][name].items() if k != "in_report"}  # not what it is made from
+    entries = {"worn_cup": entry, section: cfg.data[section][wc.source_name]}
     return sha256(json.dumps(entries, sort_keys=True, default=str) + cfg.case_yaml(wc.case))
 
 

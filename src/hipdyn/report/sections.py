@@ -494,8 +494,8 @@ def worn_cup_html(datasets: dict) -> str:
                      f"{float(a['update_every_million_cycles']):g}", fmt(float(ds["volume"][-1]) * 1e9, 4),
                      fmt(float(ds["volume_linear"][-1]) * 1e9, 4), *until])
     if not rows:
-        return ("<p>The configuration has no <code>worn_cup</code> entry: add one (docs/spatial.md, section 14) and "
-                "<code>snakemake -j2</code> builds it with this report.</p>")
+        return ("<p>The configuration has no <code>worn_cup</code> entry: add one with <code>in_report: true</code> "
+                "(docs/spatial.md, section 14) and <code>snakemake -j2</code> builds it with this report.</p>")
     pct = f"{tol:.0%}".replace("%", " %")
     return html_table(["entry", "source", "10<sup>6</sup> cycles", "update every (10<sup>6</sup> cycles)",
                        "volume, updated (mm<sup>3</sup>)", "volume, linear (mm<sup>3</sup>)",
