@@ -357,12 +357,20 @@ def test_a_signal_lost_in_a_finalizer_is_raised_again(signum):
             signal.getsignal(signum)(signum, None)
 
     expected = KeyboardInterrupt if signum == signal.SIGINT else Terminated
-    with pytest.raises(expected):
-        with interrupts.installed(), _terminating_signals(), _redelivered_signals(interrupts):
-            obj = Finalized()
-            del obj  # the handler's exception is raised in __del__, where Python drops it
-            for _ in range(200):
-                time.sleep(0.01)
+    # a runner that starts the suite in the background hands it SIGINT ignored, which the
+    # command keeps ignored (test_sigint_ignored_by_the_parent_stays_ignored): here it starts
+    # at its default, as in a terminal
+    previous = signal.signal(signum, signal.SIG_DFL)
+    try:
+        with pytest.raises(expected):
+            with interrupts.installed(), _terminating_signals(), _redelivered_signals(interrupts):
+                assert callable(signal.getsignal(signum))
+                obj = Finalized()
+                del obj  # the handler's exception is raised in __del__, where Python drops it
+                for _ in range(200):
+                    time.sleep(0.01)
+    finally:
+        signal.signal(signum, previous)
 
 
 def test_sigint_ignored_by_the_parent_stays_ignored(tmp_path, config_data):
