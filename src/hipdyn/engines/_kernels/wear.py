@@ -10,6 +10,21 @@ from .rk45 import _JIT_NO_NRT
 
 
 @njit(**_JIT_NO_NRT)
+def _hertz_pressure(cp, cos_lim, r_b, inv_a, p_max):
+    """Hertz's pressure laid on the cup at a cell with cos psi = n . u = ``cp`` [Pa]:
+    p_max sqrt(1 - rho^2 / a^2), rho = R_b acos(cp) (Eqs. 22-24), 0 outside the patch; a cell
+    with cp <= ``cos_lim`` = cos(a / R_b) lies outside it and is skipped without the arc cosine
+    (``inv_a`` = 1 / a [m-1], ``r_b`` R_b [m])."""
+    if cp <= cos_lim:
+        return 0.0
+    if cp > 1.0:
+        cp = 1.0
+    x = r_b * math.acos(cp) * inv_a
+    q = 1.0 - x * x
+    return p_max * math.sqrt(q) if q > 0.0 else 0.0
+
+
+@njit(**_JIT_NO_NRT)
 def wear_depth_add(u, n, a, p_max, w, r_b, depth):
     """Add the Archard depth of each sample to ``depth`` [m] on the cells ``u``:
     depth_c += w_s p_max_s sqrt(1 - rho^2 / a_s^2), rho = R_b acos(n_s . u_c) < a_s (the Hertz
@@ -25,7 +40,7 @@ def wear_depth_add(u, n, a, p_max, w, r_b, depth):
     depth : array (cells,) [m]
 
     A cell farther than a_s / R_b from n_s (n_s . u_c <= cos(a_s / R_b)) lies outside the patch
-    and is skipped without the arc cosine.
+    and is skipped without the arc cosine (:func:`_hertz_pressure`).
     """
     n_cells = u.shape[1]
     for s in range(n.shape[1]):
@@ -39,15 +54,9 @@ def wear_depth_add(u, n, a, p_max, w, r_b, depth):
         ws = w[s]
         pm = p_max[s]
         for c in range(n_cells):
-            cp = nx * u[0, c] + ny * u[1, c] + nz * u[2, c]
-            if cp <= cos_lim:
-                continue
-            if cp > 1.0:
-                cp = 1.0
-            x = r_b * math.acos(cp) * inv_a
-            q = 1.0 - x * x
-            if q > 0.0:
-                depth[c] += ws * (pm * math.sqrt(q))
+            p = _hertz_pressure(nx * u[0, c] + ny * u[1, c] + nz * u[2, c], cos_lim, r_b, inv_a, pm)
+            if p > 0.0:
+                depth[c] += ws * p
 
 
 
@@ -110,7 +119,8 @@ def hertz_cell_integrals_add(u, n, a, p_max, r_b, omega, a_b, a_p, slip, use_sli
     """:func:`cell_integrals_add` with Hertz's field laid on the cup in place of a pressure
     array: p = p_max_s sqrt(1 - rho^2 / a_s^2), rho = R_b acos(n_s . u_c) < a_s (Eqs. 22-24;
     :class:`hipdyn.analysis.cup_contact.HertzPatch`); a cell with n_s . u_c <= cos(a_s / R_b)
-    lies outside the patch and is skipped without the arc cosine, as in :func:`wear_depth_add`.
+    lies outside the patch and is skipped without the arc cosine (:func:`_hertz_pressure`, as in
+    :func:`wear_depth_add`).
 
     Parameters
     ----------
@@ -134,12 +144,6 @@ def hertz_cell_integrals_add(u, n, a, p_max, r_b, omega, a_b, a_p, slip, use_sli
         oz = r_j * omega[2, s]
         sl = slip[s] if use_slip else 0.0
         for c in range(n_cells):
-            cp = nx * u[0, c] + ny * u[1, c] + nz * u[2, c]
-            if cp <= cos_lim:
-                continue
-            if cp > 1.0:
-                cp = 1.0
-            x = r_b * math.acos(cp) * inv_a
-            q = 1.0 - x * x
-            if q > 0.0:
-                _cell_add(pm * math.sqrt(q), c, ox, oy, oz, a_b, a_p, sl, use_slip, dt, out)
+            p = _hertz_pressure(nx * u[0, c] + ny * u[1, c] + nz * u[2, c], cos_lim, r_b, inv_a, pm)
+            if p > 0.0:
+                _cell_add(p, c, ox, oy, oz, a_b, a_p, sl, use_slip, dt, out)
