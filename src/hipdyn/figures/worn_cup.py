@@ -16,34 +16,15 @@ import numpy as np
 import xarray as xr
 
 from ..io.provenance import ProvenanceError
+from ..io.worn_cup_dataset import worn_cup_settings
 from .style import COLOR, PAGE_WIDTH, REF_COLOR, panel_label, style
 from .wear import _load
-
-#: the entry's settings the dataset records and the configuration fixes: attribute -> the
-#: :class:`hipdyn.config.worn_cup.WornCup` value it must equal
-SETTINGS = ("worn_cup_source", "worn_cup_source_name", "head_diameter_mm", "million_cycles",
-            "update_every_million_cycles", "liner_thickness_mm", "grid_polar_cells", "grid_azimuth_cells")
-
-
-def worn_cup_settings(cfg, name: str) -> dict:
-    """The settings of the configuration's worn cup ``name`` (section ``worn_cup``) that its
-    dataset records as attributes (:data:`SETTINGS`), in the dataset's units."""
-    wc = cfg.worn_cups.get(name)
-    if wc is None:
-        raise KeyError(f"worn_cup.{name}: not an entry of the configuration (its entries: "
-                       f"{', '.join(cfg.worn_cups) or 'none'})")
-    return {"worn_cup_source": wc.source, "worn_cup_source_name": wc.source_name,
-            "head_diameter_mm": round(wc.head_diameter * 1e3, 9), "million_cycles": wc.million_cycles,
-            "update_every_million_cycles": wc.update_every_million_cycles,
-            "liner_thickness_mm": wc.liner_thickness * 1e3, "grid_polar_cells": wc.grid_cells[0],
-            "grid_azimuth_cells": wc.grid_cells[1]}
-
 
 def load_worn_cup(path, cfg, name: str, key: str = "worn_cup_path") -> xr.Dataset:
     """The dataset of the configuration's worn cup ``name`` at ``path`` (``hipdyn worn-cup``,
     ``results/worn_cup/<name>.nc``), loaded.
 
-    The file must record the entry's name, the settings :func:`worn_cup_settings` gives and
+    The file must record the entry's name, the settings :func:`hipdyn.io.worn_cup_dataset.worn_cup_settings` gives and
     the fingerprint of the entry, its source's entry and the base case's configuration
     (``worn_cup_sha256``, :func:`hipdyn.io.worn_cup_dataset.worn_cup_fingerprint`).  ``key``
     names the notebook parameter in the messages.

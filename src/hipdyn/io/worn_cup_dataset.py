@@ -2,8 +2,8 @@
 worn volume and the deepest recession at each update of the surface, with and without the
 update, the volume per cycle of each interval, and the final recession and wear map on the cup
 grid, with the CF/ACDD attributes of every hipdyn dataset; and the fingerprint of the
-configuration it is made from (:func:`worn_cup_fingerprint`), which the figure's loader
-checks."""
+configuration it is made from (:func:`worn_cup_fingerprint`) and the entry's settings it
+records (:func:`worn_cup_settings`), which the figure's loader checks."""
 
 from __future__ import annotations
 
@@ -14,6 +14,29 @@ import numpy as np
 import xarray as xr
 
 from .provenance import global_attributes, iso_duration, set_content_types, sha256
+
+
+def worn_cup_settings(cfg, name: str) -> dict:
+    """The settings of the configuration's worn cup ``name`` (section ``worn_cup``) that its
+    dataset records as attributes, in the dataset's units: its source and the source's name,
+    the head [mm], the cycles and the update interval [10^6 cycles], the liner's thickness [mm]
+    and the cup grid's cells.  The job writes them (:mod:`hipdyn.runs.worn_cup`) and the
+    figure's loader checks them (:func:`hipdyn.figures.worn_cup.load_worn_cup`).
+
+    Raises
+    ------
+    KeyError
+        For a name the configuration's ``worn_cup`` section does not have.
+    """
+    wc = cfg.worn_cups.get(name)
+    if wc is None:
+        raise KeyError(f"worn_cup.{name}: not an entry of the configuration (its entries: "
+                       f"{', '.join(cfg.worn_cups) or 'none'})")
+    return {"worn_cup_source": wc.source, "worn_cup_source_name": wc.source_name,
+            "head_diameter_mm": round(wc.head_diameter * 1e3, 9), "million_cycles": wc.million_cycles,
+            "update_every_million_cycles": wc.update_every_million_cycles,
+            "liner_thickness_mm": wc.liner_thickness * 1e3, "grid_polar_cells": wc.grid_cells[0],
+            "grid_azimuth_cells": wc.grid_cells[1]}
 
 
 def worn_cup_fingerprint(cfg, name: str) -> str:

@@ -26,7 +26,7 @@ from ..analysis.worn_cup import WearHistory, steady_cycle, wear_cup
 from ..config import Config
 from ..config.worn_cup import LINEAR_TOLERANCE
 from ..engines.spatial import default_engine
-from ..io.worn_cup_dataset import worn_cup_dataset, worn_cup_fingerprint
+from ..io.worn_cup_dataset import worn_cup_dataset, worn_cup_fingerprint, worn_cup_settings
 from ..model.materials import COUPLES
 from .spatial import configured_wear_run, run_attributes, wear_run_case, wear_run_motion
 
@@ -86,19 +86,17 @@ def run_worn_cup(cfg: Config, name: str, engine: str | None = None, log=None) ->
     history = wear_cup(grid, ef, n, f_n, slip, dt, k, wc.cycles, wc.update_every, progress=log)
     wall = time.perf_counter() - t0
     attrs = run_attributes(wc.case, r["case"], r["trajectory"], engine, base.output_step, motion, couple=wc.couple,
-                           head_diameter_mm=round(wc.head_diameter * 1e3, 9), max_penetration_fraction=frac, **extra)
+                           max_penetration_fraction=frac, **extra)
+    attrs.update(worn_cup_settings(cfg, name))  # what the figure's loader checks against the entry
     attrs.update({
-        "worn_cup": name, "worn_cup_source": wc.source, "worn_cup_source_name": wc.source_name,
-        "worn_cup_source_label": wc.source_label, "worn_cup_sha256": worn_cup_fingerprint(cfg, name),
-        "million_cycles": wc.million_cycles, "update_every_million_cycles": wc.update_every_million_cycles,
+        "worn_cup": name, "worn_cup_source_label": wc.source_label, "worn_cup_sha256": worn_cup_fingerprint(cfg, name),
         "updates": len(history.volume_per_cycle), "run_cycles": cycles, "steady_cycle": int(r["steady_cycle"]),
         "settling": float(r["settling"]), "load_sliding_per_cycle_Nm": float(r["load_sliding_per_cycle"][-1]),
         "steady_cycle_samples": int(f_n.size),
         "wear_factor_mm3_per_Nm": wc.wear_factor_mm3_per_Nm, "wear_factor_source": COUPLES[wc.couple].source,
-        "liner_thickness_mm": wc.liner_thickness * 1e3, "liner_thickness_origin": wc.liner_thickness_origin,
+        "liner_thickness_origin": wc.liner_thickness_origin,
         "liner_youngs_modulus_Pa": ef.youngs_modulus, "liner_poisson_ratio": ef.poisson_ratio,
         "foundation_modulus_Pa": ef.modulus, "cup_radius_mm": grid.cup_radius * 1e3,
-        "grid_polar_cells": grid.n_polar, "grid_azimuth_cells": grid.n_azimuth,
         "contact_model": "elastic foundation (Bei and Fregly 2004), p = K delta / h",
         "linear_tolerance": LINEAR_TOLERANCE,
         "linear_holds_until_volume": history.linear_holds_until(LINEAR_TOLERANCE, "volume"),
